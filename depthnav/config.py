@@ -134,7 +134,8 @@ class PPOConfig:
     entropy_coef: float = 0.0
     adam_eps: float = 1e-5
     envs: int = 0  # worker processes; 0 = one per CPU core
-    threads: int = 1  # torch threads in the trainer (fixed: exact resume needs the same count)
+    envs_per_worker: int = 4  # more envs per step batch the policy's inference (a batch of 8 costs what 2 do)
+    threads: int = 2  # torch threads for the update (fixed, since exact resume needs the same count)
 
     def __post_init__(self) -> None:
         check(0 < self.gamma <= 1, "gamma", f"must be in (0, 1], got {self.gamma}")
@@ -148,6 +149,7 @@ class PPOConfig:
         check(self.max_grad_norm > 0, "max_grad_norm", f"must be > 0, got {self.max_grad_norm}")
         check(self.entropy_coef >= 0, "entropy_coef", f"must be >= 0, got {self.entropy_coef}")
         check(self.envs >= 0, "envs", f"must be >= 0, got {self.envs}")
+        check(self.envs_per_worker >= 1, "envs_per_worker", f"must be >= 1, got {self.envs_per_worker}")
         check(self.threads >= 1, "threads", f"must be >= 1, got {self.threads}")
 
 
@@ -155,10 +157,10 @@ class PPOConfig:
 class NetworkConfig:
     """The paper's 2-conv CNN; kernel sizes and channels are ours (see policy.py)."""
 
-    conv1_channels: int = 16
+    conv1_channels: int = 8
     conv1_kernel: int = 5
     conv1_stride: int = 2
-    conv2_channels: int = 32
+    conv2_channels: int = 16
     conv2_kernel: int = 3
     fc1: int = 512
     fc2: int = 256

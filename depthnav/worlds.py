@@ -60,7 +60,7 @@ class WorldSpec:
     grid: str
     description: str = ""
     cell_m: float = 0.25
-    wall_height_m: float = 1.0
+    wall_height_m: float = 2.0
     obstacles: tuple[ObstacleSpec, ...] = field(default_factory=tuple)
 
     def __post_init__(self) -> None:

@@ -4,7 +4,7 @@
 name: corridor
 description: 1.5 m corridor ring with people, cabinets, boxes and bricks
 cell_m: 0.25
-wall_height_m: 1.0
+wall_height_m: 2.0
 grid: |
   ####################################################
   #SSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSS#

@@ -4,7 +4,7 @@
 name: maze
 description: figure-eight maze, corridors 1.0-1.25 m, no obstacles
 cell_m: 0.25
-wall_height_m: 1.0
+wall_height_m: 2.0
 grid: |
   ########################################
   #SSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSS#

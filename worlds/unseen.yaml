@@ -6,7 +6,7 @@
 name: unseen
 description: irregular loop with a narrow passage, dark and reflective walls, obstacles of every class
 cell_m: 0.25
-wall_height_m: 1.0
+wall_height_m: 2.0
 grid: |
   ################################################
   ####################GGGG.......................#

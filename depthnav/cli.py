@@ -1,0 +1,155 @@
+"""The `depthnav` command line: parse, load config, call the library, print.
+
+This is the only place that turns errors into exit codes: 2 for bad input (one line, no traceback),
+1 for a runtime failure, 130 for Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from pathlib import Path
+from typing import Annotated, Callable, Optional
+
+import typer
+from rich.console import Console
+
+from .errors import DepthnavError, TrainingDiverged
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Depth-only robot navigation learned by PPO: train, resume, eval, ssim-check, bench, export.")
+console = Console()
+err = Console(stderr=True)
+
+
+def cli_errors(fn: Callable) -> Callable:
+    """Turn library errors into one line and an exit code."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except DepthnavError as exc:
+            err.print(f"error: {exc}", markup=False, highlight=False)
+            raise typer.Exit(2) from None
+        except TrainingDiverged as exc:
+            err.print(f"training stopped: {exc}; the last good checkpoint is kept", markup=False, highlight=False)
+            raise typer.Exit(1) from None
+
+    return wrapper
+
+
+def _training_display():
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.completed:,}/{task.total:,} steps"),
+                        TextColumn("{task.fields[info]}"), TimeRemainingColumn(), console=console,
+                        disable=not console.is_terminal)
+    return progress
+
+
+def _run_training(run: Callable, run_dir: Path, config_total: int | None) -> None:
+    """Drive a train or resume call with a rich progress display; Ctrl-C keeps the checkpoint."""
+    progress = _training_display()
+    task = progress.add_task("starting", total=config_total, info="")
+
+    def report(r: dict) -> None:
+        progress.update(task, completed=r["step"],
+                        description=f"stage {r['stage_index'] + 1} {r['stage']}",
+                        info=f"ep {r['episodes']}  {r['steps_per_s']:.0f} steps/s  return {r['mean_return']:.1f}  "
+                             f"collisions {r['collision_rate']:.0%}")
+        if not console.is_terminal:
+            console.print(f"stage {r['stage']}: step {r['step']}, episodes {r['episodes']}, "
+                          f"{r['steps_per_s']:.0f} steps/s, mean return {r['mean_return']:.2f}, "
+                          f"collision rate {r['collision_rate']:.2f}", highlight=False)
+
+    try:
+        with progress:
+            run(report)
+    except KeyboardInterrupt:
+        err.print(f"interrupted: the run is checkpointed in {run_dir}/checkpoints/latest.pt; "
+                  f"continue with: depthnav resume {run_dir}", highlight=False)
+        raise typer.Exit(130) from None
+    console.print(f"run finished: {run_dir} (metrics.csv, summary.json, learning curves, checkpoints/)")
+
+
+def _total_steps(config, max_steps: int | None) -> int | None:
+    budget = [s.max_steps for s in config.stages]
+    total = None if None in budget else sum(budget)
+    if max_steps is not None:
+        total = max_steps if total is None else min(total, max_steps)
+    return total
+
+
+@app.command()
+@cli_errors
+def train(
+    curriculum: Annotated[Path, typer.Argument(help="curriculum YAML (e.g. curricula/paper.yaml)")],
+    run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="run directory (default runs/<curriculum>-seed<N>)")] = None,
+    seed: Annotated[Optional[int], typer.Option(help="run seed (overrides the file's)")] = None,
+    envs: Annotated[Optional[int], typer.Option(help="worker processes (default: the file's, else one per core)")] = None,
+    max_steps: Annotated[Optional[int], typer.Option("--max-steps", help="stop the whole run after this many env steps")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a config key: KEY.PATH=VALUE")] = None,
+    force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
+) -> None:
+    """Train a policy through a curriculum's stages with PPO."""
+    from .config import load_run_config
+    from . import train as training
+
+    overrides = list(set_ or []) + ([f"ppo.envs={envs}"] if envs is not None else [])
+    config = load_run_config(curriculum, overrides, seed)
+    if max_steps is not None and max_steps < 1:
+        raise typer.BadParameter("must be >= 1", param_hint="--max-steps")
+    run_dir = run_dir or Path("runs") / f"{curriculum.stem}-seed{config.seed}"
+    _run_training(lambda report: training.start(config, run_dir, max_steps, force, report), run_dir,
+                  _total_steps(config, max_steps))
+
+
+@app.command()
+@cli_errors
+def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by depthnav train")]) -> None:
+    """Continue an interrupted run exactly, to the end its train command set."""
+    from . import train as training
+
+    _run_training(lambda report: training.resume(run_dir, report), run_dir, None)
+
+
+def _missing(part: str) -> None:
+    err.print(f"not built yet: {part}", highlight=False)
+    raise typer.Exit(1)
+
+
+@app.command("eval")
+@cli_errors
+def eval_() -> None:
+    """Evaluate a policy against baselines on identical episodes."""
+    _missing("the evaluation module (depthnav/evaluate.py)")
+
+
+@app.command("ssim-check")
+@cli_errors
+def ssim_check() -> None:
+    """Does downsampled depth keep the scene's structure?"""
+    _missing("ssim-check")
+
+
+@app.command()
+@cli_errors
+def bench() -> None:
+    """What the policy costs, and how fast the simulator and trainer run."""
+    _missing("bench")
+
+
+@app.command()
+@cli_errors
+def export() -> None:
+    """Export the deterministic actor to ONNX with a deployment contract."""
+    _missing("export")
+
+
+def main() -> None:  # pragma: no cover
+    app()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
