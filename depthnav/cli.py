@@ -19,7 +19,7 @@ from .errors import DepthnavError, TrainingDiverged
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Depth-only robot navigation learned by PPO: train, resume, eval, ssim-check, bench, export.")
 console = Console()
-err = Console(stderr=True)
+err = Console(stderr=True, soft_wrap=True)  # one error, one line: never wrapped
 
 
 def cli_errors(fn: Callable) -> Callable:

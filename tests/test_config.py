@@ -1,0 +1,80 @@
+"""Strict config loading: every bad input is one line naming file, key and expectation, exit 2."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from depthnav.cli import app
+from depthnav.config import RunConfig, load_run_config
+from depthnav.errors import ConfigError
+
+runner = CliRunner()
+
+GOOD = "stages:\n  - {name: a, world: maze, max_steps: 100}\n"
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "c.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_defaults_are_the_papers_table_1(tmp_path):
+    cfg = load_run_config(write(tmp_path, GOOD))
+    p = cfg.ppo
+    assert (p.gamma, p.gae_lambda, p.max_grad_norm, p.rollout_steps, p.minibatch_size, p.epochs, p.clip) == \
+        (0.99, 0.95, 0.4, 4096, 256, 10, 0.2)
+    assert (p.policy_lr, p.value_lr, p.adam_eps) == (1e-5, 3e-3, 1e-5)
+    assert cfg.task.max_episode_steps == 15_000 and cfg.task.collision_penalty == -100
+    assert cfg.preprocess.keep_rows == 27 and cfg.preprocess.noise_std == 15
+
+
+def test_yaml_exponent_without_dot_is_a_float(tmp_path):
+    cfg = load_run_config(write(tmp_path, GOOD + "ppo: {policy_lr: 3e-4}\n"))
+    assert cfg.ppo.policy_lr == pytest.approx(3e-4)
+
+
+def test_set_overrides_any_key(tmp_path):
+    cfg = load_run_config(write(tmp_path, GOOD), ["ppo.clip=0.1", "stages.0.world=corridor", "camera.artefacts.noise=false"])
+    assert cfg.ppo.clip == 0.1 and cfg.stages[0].world == "corridor" and cfg.camera.artefacts.noise is False
+
+
+@pytest.mark.parametrize("text, expected", [
+    ("stages: [\n", "malformed YAML"),
+    (GOOD + "ppo: {clip: 0.2, clip: 0.3}\n", "duplicate key 'clip'"),
+    (GOOD + "ppo: {clipp: 0.2}\n", "ppo.clipp: unknown key"),
+    ("seed: 1\n", "stages: missing key"),
+    (GOOD + "ppo: {epochs: ten}\n", "ppo.epochs: expected an integer, got 'ten'"),
+    (GOOD + "ppo: {clip: big}\n", "ppo.clip: expected a number, got 'big'"),
+    (GOOD + "camera: {hfov_deg: -87}\n", "camera.hfov_deg: must be in (0, 170) degrees, got -87.0"),
+    (GOOD + "preprocess: {keep_rows: 40}\n", "preprocess.keep_rows: must be < 36"),
+    (GOOD + "task: {v_max: 0.5}\n", "task.v_max: must be in (0, 0.22] m/s"),
+    ("stages:\n  - {name: a, world: corridr, max_steps: 10}\n", "stages[0].world: no world named 'corridr' (known: corridor, maze, unseen)"),
+    ("stages:\n  - {name: a, world: maze}\n", "stages[0].max_steps: a stage needs max_episodes or max_steps"),
+])
+def test_bad_config_is_one_clear_line(tmp_path, text, expected):
+    path = write(tmp_path, text)
+    with pytest.raises(ConfigError) as exc:
+        load_run_config(path)
+    assert str(path) in str(exc.value) and expected in str(exc.value)
+    run_dir = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(path), "--run-dir", str(run_dir)])
+    assert result.exit_code == 2
+    assert "Traceback" not in result.output
+    assert expected in result.output.replace("\n", "") or expected in result.output
+    assert not run_dir.exists()  # nothing written
+
+
+def test_missing_file(tmp_path):
+    result = runner.invoke(app, ["train", str(tmp_path / "nope.yaml")])
+    assert result.exit_code == 2 and "no such file" in result.output
+
+
+def test_config_round_trips_through_to_dict(tmp_path):
+    from depthnav.strictyaml import build, to_dict
+
+    cfg = load_run_config(write(tmp_path, GOOD))
+    assert build(RunConfig, to_dict(cfg), "x") == cfg

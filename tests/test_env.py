@@ -1,0 +1,113 @@
+"""The Gymnasium env: contract, determinism, reward terms, collisions, robot kinematics."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import gymnasium as gym
+import numpy as np
+import pybullet as p
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from depthnav.env import DepthNavEnv, register_envs
+from depthnav.robot import MASS_KG, Pose
+
+from conftest import write_world
+
+
+@pytest.mark.parametrize("env_id", ["depthnav/Maze-v0", "depthnav/Corridor-v0", "depthnav/Unseen-v0"])
+def test_every_world_passes_check_env_without_warnings(env_id):
+    register_envs()
+    env = gym.make(env_id).unwrapped
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+    assert env.observation_space.shape == (1, 27, 64)
+    assert np.allclose(env.action_space.low, [0, -0.5]) and np.allclose(env.action_space.high, [0.22, 0.5])
+    env.close()
+
+
+def rollout(env, seed, steps=60):
+    obs, info = env.reset(seed=seed)
+    trace = [info["pose"]]
+    for t in range(steps):
+        obs, r, term, trunc, info = env.step(np.array([0.2, 0.3 * math.sin(t / 5)], np.float32))
+        trace.append((info["pose"], r, float(obs.sum())))
+        if term or trunc:
+            break
+    return trace
+
+
+def test_same_seed_same_episode_other_seed_other():
+    env = DepthNavEnv("corridor", train=True)
+    a, b, c = rollout(env, 7), rollout(env, 7), rollout(env, 8)
+    assert a == b and a != c
+    env.close()
+
+
+def test_robot_mass_and_straight_drive_distance(tmp_path):
+    grid = "\n".join(["#" * 48] + ["#" + "S" * 44 + "GG#"] * 5 + ["#" * 48])
+    env = DepthNavEnv(str(write_world(tmp_path / "hall.yaml", grid, name="hall")))
+    env.reset(seed=0, options={"pose": (0.5, 0.75, 0.0)})
+    assert p.getDynamicsInfo(env.robot.body, -1, physicsClientId=env.client)[0] == pytest.approx(MASS_KG)
+    for _ in range(100):  # 10 s at 10 Hz
+        _, reward, term, trunc, info = env.step(np.array([0.22, 0.0], np.float32))
+        assert not term
+    assert info["distance_m"] == pytest.approx(2.2, rel=0.02)
+    assert info["pose"][0] - 0.5 == pytest.approx(2.2, rel=0.02)
+    assert reward == pytest.approx(0.22 / 0.1)
+    assert info["reward_terms"] == {"motion": pytest.approx(2.2), "collision": 0.0}
+
+
+def test_collision_terminates_with_penalty_and_class(tmp_path):
+    env = DepthNavEnv(str(write_world(tmp_path / "box.yaml", obstacles="[{kind: cabinet, at: [2.0, 1.0]}]")))
+    env.reset(seed=0, options={"pose": (0.9, 1.0, 0.0)})
+    for _ in range(100):
+        _, reward, term, trunc, info = env.step(np.array([0.22, 0.0], np.float32))
+        if term:
+            break
+    assert term and not trunc
+    assert reward == -100 and info["reward_terms"]["collision"] == -100
+    assert info["collision"] == "depth" and info["hit_class"] == "cabinet"
+    assert info["pose"][0] < 2.0 - 0.225  # stopped before the cabinet's face
+
+
+def test_physics_contact_catches_what_the_camera_cannot_see(tmp_path):
+    # a brick is too low for the camera when close: driving onto it must still end by contact
+    env = DepthNavEnv(str(write_world(tmp_path / "brick.yaml", obstacles="[{kind: brick, at: [1.5, 1.0], yaw_deg: 90}]")))
+    env.reset(seed=0, options={"pose": (0.9, 1.0, 0.0)})
+    seen = []
+    for _ in range(60):
+        _, _, term, _, info = env.step(np.array([0.22, 0.0], np.float32))
+        if term:
+            seen.append(info["collision"])
+            break
+    assert seen and info["hit_class"] == "brick"
+    x = info["pose"][0]
+    assert x + 0.069 <= 1.5 - 0.075 + 1e-3  # never inside the brick
+
+
+def test_truncation_at_max_episode_steps(tmp_path):
+    from depthnav.config import TaskConfig
+
+    env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(max_episode_steps=5))
+    env.reset(seed=0)
+    for i in range(5):
+        _, _, term, trunc, _ = env.step(np.array([0.0, 0.5], np.float32))
+    assert trunc and not term
+
+
+def test_state_round_trip_continues_identically():
+    env = DepthNavEnv("corridor", train=True)
+    env.reset(seed=3)
+    for _ in range(5):
+        env.step(np.array([0.2, 0.1], np.float32))
+    state = env.get_state()
+    after = [env.step(np.array([0.2, -0.1], np.float32))[0] for _ in range(5)]
+    env.reset(seed=99)
+    env.set_state(state)
+    again = [env.step(np.array([0.2, -0.1], np.float32))[0] for _ in range(5)]
+    assert all(np.array_equal(a, b) for a, b in zip(after, again))
+    env.close()

@@ -1,0 +1,77 @@
+"""The paper's pipeline: shapes, dtype, range, hole handling, switchable steps."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from depthnav.errors import FrameError
+from depthnav.preprocess import Pipeline, PipelineParams, depth_to_gray, inpaint, resize
+
+
+def frame(h=360, w=640, seed=0):
+    rng = np.random.default_rng(seed)
+    depth = np.tile(np.linspace(0.5, 5.0, w, dtype=np.float32), (h, 1))
+    holes = rng.random((h, w)) < 0.1
+    depth[holes] = 0
+    depth[100:140, 200:260] = 0  # a block of missing data
+    return depth
+
+
+def test_full_pipeline_shape_dtype_range():
+    out = Pipeline(PipelineParams())(frame(), np.random.default_rng(0), train=True)
+    assert out.shape == (1, 27, 64) and out.dtype == np.float32
+    assert out.min() >= -1 and out.max() <= 1
+
+
+def test_inpainting_leaves_no_hole():
+    stages = Pipeline(PipelineParams()).stages(frame())
+    assert (stages["cropped"] == 0).any()
+    assert (stages["inpainted"] > 0).all()
+
+
+def test_resize_averages_valid_pixels_only():
+    gray = np.full((360, 640), 100.0, np.float32)
+    gray[::2, ::2] = 0  # a quarter of the pixels missing everywhere
+    small = resize(gray, (64, 36))
+    assert small.shape == (36, 64)
+    assert np.allclose(small, 100.0)  # a plain INTER_AREA would read 75 ("nearer")
+    gray[:, :320] = 0
+    assert (resize(gray, (64, 36))[:, :32] == 0).all()
+
+
+def test_grayscale_scale_is_fixed_not_per_frame():
+    a = depth_to_gray(np.full((4, 4), 2.0, np.float32), 7.3)
+    assert np.allclose(a, 255 * 2.0 / 7.3)
+
+
+def test_nan_and_inf_are_rejected_before_inpainting():
+    bad = frame()
+    bad[5, 5] = np.nan
+    with pytest.raises(FrameError, match="NaN or inf"):
+        Pipeline(PipelineParams())(bad)
+    bad[5, 5] = np.inf
+    with pytest.raises(FrameError):
+        Pipeline(PipelineParams())(bad)
+
+
+def test_every_step_can_be_switched_off():
+    raw = Pipeline(PipelineParams(resize=False, crop=False, inpaint=False, noise=False, normalize=False))(frame())
+    assert raw.shape == (1, 360, 640) and raw.max() <= 255 and (raw == 0).any()
+    no_crop = Pipeline(PipelineParams(crop=False))(frame())
+    assert no_crop.shape == (1, 36, 64)
+    assert set(Pipeline(PipelineParams()).stages(frame(), train=True)) >= {"raw", "resized", "cropped", "inpainted", "noised"}
+
+
+def test_noise_only_in_training_and_std_15():
+    pipe = Pipeline(PipelineParams(normalize=False))
+    clean = pipe(frame())
+    assert np.array_equal(clean, pipe(frame()))
+    noisy = pipe(frame(), np.random.default_rng(1), train=True)
+    diff = (noisy - clean)[(clean > 40) & (clean < 215)]
+    assert diff.std() == pytest.approx(15, rel=0.1)
+
+
+def test_all_hole_frame_is_left_for_the_caller():
+    empty = np.zeros((27, 64), np.float32)
+    assert (inpaint(empty, 3.0) == 0).all()
