@@ -1,0 +1,66 @@
+"""The actor-critic: shapes, action ranges, the squashed log-density, save/load."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from depthnav import checkpoint as ckpt
+from depthnav.config import NetworkConfig, RunConfig, StageConfig
+from depthnav.policy import ActorCritic
+
+
+def make_policy(seed: int = 0) -> ActorCritic:
+    torch.manual_seed(seed)
+    return ActorCritic(NetworkConfig(), (1, 27, 64), 0.22, 0.5)
+
+
+def test_architecture_and_flatten_size():
+    policy = make_policy()
+    assert policy.flatten_size == 16 * 3 * 8
+    assert policy.actor_head.out_features == 4 and policy.critic_head.out_features == 1
+    convs = [m for m in policy.actor_trunk.modules() if isinstance(m, torch.nn.Conv2d)]
+    assert len(convs) == 2
+    assert not set(map(id, policy.actor_parameters())) & set(map(id, policy.critic_parameters()))
+
+
+def test_sampled_actions_stay_in_the_robots_ranges():
+    policy = make_policy()
+    obs = torch.randn(512, 1, 27, 64) * 3
+    action, u, _, value = policy.act(obs)
+    assert action[:, 0].min() >= 0 and action[:, 0].max() <= 0.22
+    assert action[:, 1].abs().max() <= 0.5 and value.shape == (512,)
+
+
+def test_log_prob_of_squashed_action_matches_sampling():
+    """P(action in a box) from 200k samples equals the integral of exp(log_prob_action) over the box."""
+    policy = make_policy()
+    with torch.no_grad():
+        policy.actor_head.bias[:2] = torch.tensor([0.4, -0.3])
+    obs = torch.zeros(1, 1, 27, 64)
+    dist = policy.distribution(obs)
+    samples = policy.squash(dist.sample((200_000,)).squeeze(1)).numpy()
+    v0, v1, w0, w1 = 0.10, 0.20, -0.30, 0.10
+    inside = ((samples[:, 0] > v0) & (samples[:, 0] < v1) & (samples[:, 1] > w0) & (samples[:, 1] < w1)).mean()
+    n = 200
+    vs, ws = np.linspace(v0, v1, n + 1), np.linspace(w0, w1, n + 1)
+    vc, wc = (vs[1:] + vs[:-1]) / 2, (ws[1:] + ws[:-1]) / 2
+    V, W = np.meshgrid(vc, wc, indexing="ij")
+    a = torch.tensor(np.stack([V.ravel(), W.ravel()], 1), dtype=torch.float32)
+    u = torch.stack([torch.atanh(a[:, 0] / 0.11 - 1), torch.atanh(a[:, 1] / 0.5)], 1)
+    with torch.no_grad():
+        density = policy.log_prob_action(obs.expand(len(u), -1, -1, -1), u).exp().numpy()
+    integral = density.sum() * (vs[1] - vs[0]) * (ws[1] - ws[0])
+    assert inside > 0.1
+    assert abs(integral - inside) < 0.01
+
+
+def test_save_load_gives_the_same_deterministic_action(tmp_path):
+    policy = make_policy(3)
+    config = RunConfig(stages=(StageConfig(name="a", world="maze", max_steps=10),))
+    path = tmp_path / "p.pt"
+    ckpt.save(path, ckpt.policy_payload(policy, config))
+    loaded, loaded_config, _ = ckpt.load_policy(path)
+    obs = torch.randn(8, 1, 27, 64)
+    assert torch.equal(policy.act(obs, deterministic=True)[0], loaded.act(obs, deterministic=True)[0])
+    assert loaded_config == config

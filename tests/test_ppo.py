@@ -1,0 +1,69 @@
+"""GAE against hand-computed values; PPO learns a trivial continuous task."""
+
+from __future__ import annotations
+
+import numpy as np
+import torch
+
+from depthnav.config import NetworkConfig, PPOConfig
+from depthnav.policy import ActorCritic
+from depthnav.ppo import RolloutBuffer, compute_gae, make_optimizer, ppo_update
+
+
+def test_gae_hand_computed_with_truncation_and_termination():
+    # step 1 ends by truncation (bootstrap from the final observation's value 10), step 3 by collision
+    rewards = np.array([[1.0], [2.0], [3.0], [4.0]])
+    values = np.array([[0.5], [1.0], [1.5], [2.0]])
+    next_values = np.array([[1.0], [10.0], [2.0], [7.0]])
+    terminated = np.array([[0.0], [0.0], [0.0], [1.0]])
+    truncated = np.array([[0.0], [1.0], [0.0], [0.0]])
+    adv, ret = compute_gae(rewards, values, next_values, terminated, truncated, gamma=0.9, lam=0.8)
+    # A3 = 4 - 2 = 2;  A2 = (3 + .9*2 - 1.5) + .72*2 = 4.74;  A1 = 2 + .9*10 - 1 = 10 (episode ends)
+    # A0 = (1 + .9*1 - .5) + .72*10 = 8.6
+    assert np.allclose(adv[:, 0], [8.6, 10.0, 4.74, 2.0])
+    assert np.allclose(ret[:, 0], [9.1, 11.0, 6.24, 4.0])
+
+
+class FakeEnv:
+    """One-step episodes with noise observations; the best action is (v, w) = (0.15, 0.25)."""
+
+    shape = (1, 8, 16)
+
+    def __init__(self, seed: int):
+        self.rng = np.random.default_rng(seed)
+
+    def observe(self, n: int) -> np.ndarray:
+        return self.rng.standard_normal((n, *self.shape)).astype(np.float32)
+
+    @staticmethod
+    def reward(actions: np.ndarray) -> np.ndarray:
+        return -(((actions[:, 0] - 0.15) / 0.22) ** 2 + ((actions[:, 1] - 0.25) / 0.5) ** 2)
+
+
+def test_ppo_learns_a_trivial_continuous_task():
+    torch.manual_seed(0)
+    env = FakeEnv(0)
+    net = NetworkConfig(conv1_channels=2, conv2_channels=2, fc1=32, fc2=32)
+    policy = ActorCritic(net, FakeEnv.shape, 0.22, 0.5)
+    ppo = PPOConfig(rollout_steps=256, minibatch_size=64, epochs=4, policy_lr=3e-3, value_lr=3e-3, max_grad_norm=0.5)
+    optimizer = make_optimizer(policy, ppo)
+    test_obs = torch.from_numpy(env.observe(256))
+
+    def greedy_return() -> float:
+        return float(env.reward(policy.act(test_obs, deterministic=True)[0].numpy()).mean())
+
+    before = greedy_return()
+    envs = 16
+    for _ in range(40):
+        buf = RolloutBuffer(ppo.rollout_steps // envs, envs, FakeEnv.shape)
+        for t in range(buf.rewards.shape[0]):
+            obs = env.observe(envs)
+            action, u, log_prob, value = policy.act(torch.from_numpy(obs))
+            buf.obs[t], buf.u[t], buf.log_prob[t], buf.values[t] = obs, u.numpy(), log_prob.numpy(), value.numpy()
+            buf.rewards[t] = env.reward(action.numpy())
+            buf.terminated[t] = 1.0
+        adv, ret = compute_gae(buf.rewards, buf.values, buf.next_values, buf.terminated, buf.truncated, 0.99, 0.95)
+        ppo_update(policy, optimizer, buf.flat(adv, ret), ppo)
+    after = greedy_return()
+    assert before < -0.2
+    assert after > -0.02, (before, after)  # within ~0.02 m/s and ~0.05 rad/s of the best action

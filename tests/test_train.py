@@ -1,0 +1,179 @@
+"""Training runs end to end: artefacts, stages, refusals, Ctrl-C, NaN, and exact resume after SIGKILL."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from depthnav import checkpoint as ckpt
+from depthnav.cli import app
+
+runner = CliRunner()
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "depthnav.cli", *args], capture_output=True, text=True, timeout=300)
+
+
+def update_rows(run_dir: Path) -> int:
+    path = run_dir / "metrics.csv"
+    if not path.exists():
+        return 0
+    return sum(1 for line in path.read_text().splitlines() if line.startswith("update,"))
+
+
+@pytest.fixture(scope="module")
+def reference_run(tmp_path_factory) -> tuple[Path, Path]:
+    """One uninterrupted two-stage run of the tiny curriculum (shared by several tests)."""
+    from conftest import TINY_CURRICULUM
+
+    base = tmp_path_factory.mktemp("ref")
+    curriculum = base / "tiny.yaml"
+    curriculum.write_text(TINY_CURRICULUM)
+    run_dir = base / "run"
+    result = run_cli("train", str(curriculum), "--run-dir", str(run_dir))
+    assert result.returncode == 0, result.stderr
+    return curriculum, run_dir
+
+
+def test_two_stage_smoke_run_writes_every_artefact(reference_run):
+    _, run_dir = reference_run
+    for name in ["config.yaml", "metrics.csv", "summary.json", "learning_curve_0_first.png", "learning_curve_1_second.png",
+                 "checkpoints/latest.pt", "checkpoints/best.pt", "checkpoints/stage0_first.pt", "checkpoints/stage1_second.pt"]:
+        assert (run_dir / name).is_file() and (run_dir / name).stat().st_size > 0, name
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["finished"] and [s["stage"] for s in summary["stages"]] == ["first", "second"]
+    assert summary["steps"] == 384 and all(s["steps"] == 192 for s in summary["stages"])
+    with open(run_dir / "metrics.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert {(r["kind"], r["stage"]) for r in rows} == {(k, s) for k in ("episode", "update") for s in ("first", "second")}
+    assert sum(r["kind"] == "update" for r in rows) == 6
+    latest = ckpt.load(run_dir / "checkpoints" / "latest.pt")
+    assert latest["progress"]["stage"] == 2 and latest["version"] == ckpt.VERSION
+
+
+def test_existing_run_dir_is_refused(reference_run):
+    curriculum, run_dir = reference_run
+    before = (run_dir / "metrics.csv").read_bytes()
+    result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(run_dir)])
+    assert result.exit_code == 2 and "depthnav resume" in result.output
+    assert (run_dir / "metrics.csv").read_bytes() == before
+
+
+def test_finished_run_cannot_be_resumed(reference_run):
+    result = runner.invoke(app, ["resume", str(reference_run[1])])
+    assert result.exit_code == 2 and "already finished" in result.output
+
+
+@pytest.mark.parametrize("kill_after_updates", [1, 3, 4])
+def test_sigkill_then_resume_is_bit_identical(reference_run, tmp_path, kill_after_updates):
+    """Kill at several points (first stage, at the stage change, second stage); resume; same parameters."""
+    curriculum, reference = reference_run
+    run_dir = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "depthnav.cli", "train", str(curriculum), "--run-dir", str(run_dir)],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 240
+    while update_rows(run_dir) < kill_after_updates and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    assert update_rows(run_dir) < 6, "the run ended before it could be killed"
+    result = run_cli("resume", str(run_dir))
+    assert result.returncode == 0, result.stderr
+    a = ckpt.load(reference / "checkpoints" / "latest.pt")
+    b = ckpt.load(run_dir / "checkpoints" / "latest.pt")
+    assert a["policy"].keys() == b["policy"].keys()
+    assert all(torch.equal(a["policy"][k], b["policy"][k]) for k in a["policy"])
+    assert a["progress"]["step"] == b["progress"]["step"] == 384
+
+    def rows(path):  # wall-clock columns differ, everything else must not
+        with open(path / "metrics.csv") as f:
+            return [{k: v for k, v in r.items() if k != "steps_per_s"} for r in csv.DictReader(f)]
+
+    assert rows(reference) == rows(run_dir)
+
+
+def test_ctrl_c_keeps_a_checkpoint_and_exits_130(tiny_curriculum, tmp_path):
+    run_dir = tmp_path / "run"
+    proc = subprocess.Popen([sys.executable, "-m", "depthnav.cli", "train", str(tiny_curriculum), "--run-dir", str(run_dir)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 240
+    while update_rows(run_dir) < 2 and time.time() < deadline:
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130
+    assert f"depthnav resume {run_dir}" in stderr.replace("\n", "")
+    # the checkpoint is the last finished update (the second row may be written just before its save)
+    assert ckpt.load(run_dir / "checkpoints" / "latest.pt")["progress"]["update"] >= 1
+    assert run_cli("resume", str(run_dir)).returncode == 0
+
+
+def test_nan_loss_stops_and_keeps_the_last_good_checkpoint(tiny_curriculum, tmp_path, monkeypatch):
+    import depthnav.train as training
+
+    real_update = training.ppo_update
+    calls = []
+
+    def poisoned(policy, optimizer, batch, ppo):
+        calls.append(1)
+        if len(calls) == 2:
+            batch["returns"][0] = float("nan")
+        return real_update(policy, optimizer, batch, ppo)
+
+    monkeypatch.setattr(training, "ppo_update", poisoned)
+    run_dir = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(tiny_curriculum), "--run-dir", str(run_dir)])
+    assert result.exit_code == 1 and "training stopped: loss became nan" in result.output
+    latest = ckpt.load(run_dir / "checkpoints" / "latest.pt")
+    assert latest["progress"]["update"] == 1
+    assert all(torch.isfinite(v).all() for v in latest["policy"].values())
+
+
+def corrupt_files(tmp_path: Path, good: Path) -> dict[str, Path]:
+    data = good.read_bytes()
+    files = {"empty": b"", "truncated": data[: len(data) // 2], "garbage": os.urandom(2048)}
+    out = {}
+    for name, content in files.items():
+        out[name] = tmp_path / f"{name}.pt"
+        out[name].write_bytes(content)
+    out["foreign"] = tmp_path / "foreign.pt"
+    torch.save({"state_dict": {"w": torch.zeros(3)}}, out["foreign"])
+    wrong = ckpt.load(good)
+    wrong["policy"] = {k: torch.zeros(2) for k in wrong["policy"]}
+    out["wrong_architecture"] = tmp_path / "wrong.pt"
+    ckpt.save(out["wrong_architecture"], {k: v for k, v in wrong.items() if k not in ("schema", "version", "versions")})
+    return out
+
+
+@pytest.mark.parametrize("kind, expected", [("empty", "empty file"), ("truncated", "not a readable checkpoint"),
+                                            ("garbage", "not a readable checkpoint"),
+                                            ("foreign", "not a depthnav checkpoint"),
+                                            ("wrong_architecture", "do not fit the network")])
+def test_bad_checkpoints_are_one_line_errors(reference_run, tmp_path, kind, expected):
+    _, run_dir = reference_run
+    path = corrupt_files(tmp_path, run_dir / "checkpoints" / "latest.pt")[kind]
+    with pytest.raises(Exception) as exc:
+        ckpt.load_policy(path)
+    assert expected in str(exc.value) and str(path) in str(exc.value)
+    resumable = tmp_path / "run"
+    (resumable / "checkpoints").mkdir(parents=True)
+    (resumable / "checkpoints" / "latest.pt").write_bytes(path.read_bytes())
+    result = runner.invoke(app, ["resume", str(resumable)])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert len(result.output.strip().splitlines()) == 1
+
+
+def test_resume_without_a_checkpoint(tmp_path):
+    result = runner.invoke(app, ["resume", str(tmp_path)])
+    assert result.exit_code == 2 and "no checkpoint to resume from" in result.output
