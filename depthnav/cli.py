@@ -121,9 +121,93 @@ def _missing(part: str) -> None:
 
 @app.command("eval")
 @cli_errors
-def eval_() -> None:
-    """Evaluate a policy against baselines on identical episodes."""
-    _missing("the evaluation module (depthnav/evaluate.py)")
+def eval_(
+    world: Annotated[str, typer.Option(help="world name or YAML path")] = "unseen",
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/paper.pt, else the newest run's best)")] = None,
+    episodes: Annotated[int, typer.Option(min=1, help="episodes (identical spawns for every policy)")] = 50,
+    seed: Annotated[int, typer.Option(help="episode i uses seed + i")] = 10_000,
+    policy: Annotated[str, typer.Option(help="learned | reactive | map")] = "learned",
+    stochastic: Annotated[bool, typer.Option(help="sample actions instead of using the means")] = False,
+    time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
+    json_path: Annotated[Optional[Path], typer.Option("--json", help="write the report as JSON")] = None,
+    plot: Annotated[Optional[Path], typer.Option(help="PNG of every trajectory over the map")] = None,
+    video: Annotated[Optional[Path], typer.Option(help="GIF/MP4 of the first episode: depth input and top-down view")] = None,
+    replay: Annotated[Optional[Path], typer.Option(help="shadow mode: run an export on recorded frames (.npz)")] = None,
+    export_dir: Annotated[Optional[Path], typer.Option("--export", help="export folder for --replay")] = None,
+) -> None:
+    """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
+    if replay is not None:
+        return _replay(replay, export_dir, json_path)
+    from . import evaluate as ev
+    from .checkpoint import load_policy
+    from .worlds import load_world_spec
+
+    if policy not in ("learned", "reactive", "map"):
+        raise typer.BadParameter(f"expected learned, reactive or map, got '{policy}'", param_hint="--policy")
+    load_world_spec(world)  # unknown world: a clear error before anything runs
+    model, config, source = None, None, None
+    if policy == "learned" or checkpoint is not None:
+        source = checkpoint or ev.default_checkpoint()
+        model, config, _ = load_policy(source)
+    setup = ev.eval_setup(config, time_limit)
+    controller = ev.make_controller(policy, setup, model, stochastic)
+    recorder = None
+    if video is not None:
+        from .video import EpisodeRecorder
+
+        recorder = EpisodeRecorder()
+    from rich.progress import Progress
+
+    with Progress(console=console, disable=not console.is_terminal) as bar:
+        task = bar.add_task(f"{policy} on {world}", total=episodes)
+        results, timing = ev.evaluate(world, controller, setup, episodes, seed, lambda i: bar.update(task, completed=i),
+                                      recorder.on_step if recorder else None)
+    report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
+                                    "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic, **timing})
+    _print_report(report)
+    if json_path:
+        import json
+
+        json_path.write_text(json.dumps({**report, "per_episode": ev.results_json(results)}, indent=2))
+    if plot:
+        import pybullet as pb
+
+        from .plots import trajectories
+        from .worlds import World
+
+        client = pb.connect(pb.DIRECT)
+        trajectories(World(load_world_spec(world), client), results, plot,
+                     f"{policy} on {world}: {report['success_rate']:.0%} success of {len(results)}")
+        pb.disconnect(client)
+    if recorder:
+        recorder.save(video)
+
+
+def _print_report(report: dict) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"{report['policy']} on {report['world']} ({report['episodes']} episodes)")
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    lo, hi = report["success_ci95"]
+    nav = report["mean_nav_time_s"]
+    rows = [("success rate", f"{report['success_rate']:.1%} (95% CI {lo:.1%}-{hi:.1%})"),
+            ("collision rate", f"{report['collision_rate']:.1%}"),
+            ("collisions by class", ", ".join(f"{k} {v}" for k, v in report["collisions_by_class"].items())),
+            ("timeout rate", f"{report['timeout_rate']:.1%}"),
+            ("mean navigation time (successes)", "n/a" if nav is None else f"{nav:.1f} s"),
+            ("mean path length", f"{report['mean_path_length_m']:.2f} m"),
+            ("mean |angular velocity|", f"{report['mean_abs_angular_velocity']:.3f} rad/s"),
+            ("spin rate", f"{report['spin_rate']:.1%}"),
+            ("decision time p50 / p99", f"{report['decision_ms_p50']:.3f} / {report['decision_ms_p99']:.3f} ms"),
+            ("checkpoint", str(report["checkpoint"]))]
+    for k, v in rows:
+        table.add_row(k, v)
+    console.print(table)
+
+
+def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path]) -> None:
+    _missing("the deploy runtime (depthnav/deploy.py)")
 
 
 @app.command("ssim-check")

@@ -48,7 +48,7 @@ class CameraConfig:
     render: Literal["direct", "native"] = "direct"  # direct: render at the pipeline's size (fast)
     mount_height_m: float = 0.20  # just above the Burger's 0.192 m top plate
     mount_forward_m: float = 0.06  # near the front edge (the body is 0.138 m long)
-    tilt_deg: float = 0.0  # facing straight ahead
+    tilt_deg: float = 10.0  # pitched down: low bricks stay in view down to ~0.2 m (at 0 deg they vanish inside 0.375 m)
     min_range_m: float = 0.2  # nearer reads 0 (the real D455 needs ~0.4 m; 0.2 m keeps the paper's rule alive)
     max_range_m: float = 6.0  # D455 ideal range ends ~6 m
     gray_max_m: float = 7.3  # grayscale = round(255 * depth / 7.3): value 7 <=> ~0.2 m, the paper's collision rule

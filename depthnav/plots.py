@@ -45,3 +45,43 @@ def learning_curve(metrics_csv: Path, stage: str, world: str, out: Path, window:
     fig.savefig(tmp)
     plt.close(fig)
     tmp.replace(out)
+
+
+OUTCOME_COLOURS = {"success": "tab:green", "collision": "tab:red", "timeout": "tab:orange"}
+
+
+def draw_map(ax, world) -> None:
+    """The world from above: walls and obstacles (as placed now) dark, goal region green."""
+    from .worlds import MAP_RES_M
+
+    occ = world.occupancy
+    h, w = occ.shape
+    ax.imshow(1 - occ, cmap="gray", origin="lower", extent=(0, w * MAP_RES_M, 0, h * MAP_RES_M), vmin=-0.3, vmax=1)
+    cell = world.spec.cell_m
+    for r, row in enumerate(world.rows):
+        for c, ch in enumerate(row):
+            if ch == "G":
+                ax.add_patch(plt.Rectangle((c * cell, world.cell_y(r) - cell / 2), cell, cell, color="tab:green",
+                                           alpha=0.25, lw=0))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def trajectories(world, results, out: Path, title: str) -> None:
+    """Every episode's path, coloured by outcome, over the map (obstacles at the file's positions)."""
+    world.place_obstacles(None)
+    fig, ax = plt.subplots(figsize=(8, 6.5), dpi=110)
+    draw_map(ax, world)
+    for r in results:
+        xy = np.array(r.trajectory)
+        ax.plot(xy[:, 0], xy[:, 1], color=OUTCOME_COLOURS[r.outcome], lw=0.8, alpha=0.6)
+        ax.plot(xy[0, 0], xy[0, 1], "o", color="tab:blue", ms=2)
+        if r.outcome == "collision":
+            ax.plot(xy[-1, 0], xy[-1, 1], "x", color="tab:red", ms=5)
+    handles = [plt.Line2D([], [], color=c, label=k) for k, c in OUTCOME_COLOURS.items()]
+    ax.legend(handles=handles, loc="upper right", fontsize=8)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)

@@ -15,7 +15,7 @@ from conftest import write_world
 
 # A long room: the robot faces the east wall from various distances.
 LONG = "\n".join(["#" * 40] + ["#" + "S" * 37 + "G#"] * 16 + ["#" * 40])
-CLEAN = CameraConfig(artefacts=ArtefactConfig(range_holes=False, edge_dropout=False, surface_holes=False, noise=False))
+CLEAN = CameraConfig(tilt_deg=0.0, artefacts=ArtefactConfig(range_holes=False, edge_dropout=False, surface_holes=False, noise=False))
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +34,7 @@ def facing_wall(env: DepthNavEnv, gap_m: float) -> np.ndarray:
 @pytest.mark.parametrize("render", ["direct", "native"])
 @pytest.mark.parametrize("distance", [0.5, 1.0, 2.0, 4.0])
 def test_planar_metric_depth_within_1cm(long_world, render, distance):
-    env = DepthNavEnv(long_world, camera=CameraConfig(render=render, artefacts=CLEAN.artefacts))
+    env = DepthNavEnv(long_world, camera=CameraConfig(render=render, tilt_deg=0.0, artefacts=CLEAN.artefacts))
     depth = facing_wall(env, distance)
     # planar depth: the wall reads one distance across the view (not only at the centre pixel);
     # the middle third of the columns sees the end wall, not the side walls, up to 4 m
