@@ -212,9 +212,34 @@ def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path])
 
 @app.command("ssim-check")
 @cli_errors
-def ssim_check() -> None:
-    """Does downsampled depth keep the scene's structure?"""
-    _missing("ssim-check")
+def ssim_check(
+    world: Annotated[str, typer.Option(help="world name or YAML path")] = "corridor",
+    frames: Annotated[int, typer.Option(min=1, help="random poses to render")] = 50,
+    seed: Annotated[int, typer.Option(help="seed of the poses")] = 0,
+    json_path: Annotated[Optional[Path], typer.Option("--json", help="write the figures as JSON")] = None,
+    png: Annotated[Optional[Path], typer.Option(help="PNG of one frame through every pipeline stage")] = None,
+) -> None:
+    """Does downsampled depth keep the scene's structure (SSIM), and may the fast render stand in?"""
+    from rich.table import Table
+
+    from .ssim import ssim_check as run, stages_png
+    from .worlds import load_world_spec
+
+    load_world_spec(world)
+    report, stages = run(world, frames, seed)
+    table = Table(title=f"SSIM on {world}, {frames} frames (paper: 0.9547 original vs resized)")
+    for col in ("comparison", "mean", "min", "max"):
+        table.add_column(col, justify="right" if col != "comparison" else "left")
+    for key, label in (("resized_vs_native", "resized x0.1 vs native"), ("direct_vs_resized_native", "direct vs resized native")):
+        r = report[key]
+        table.add_row(label, f"{r['mean']:.4f}", f"{r['min']:.4f}", f"{r['max']:.4f}")
+    console.print(table)
+    if json_path:
+        import json
+
+        json_path.write_text(json.dumps(report, indent=2))
+    if png:
+        stages_png(stages, png)
 
 
 @app.command()
