@@ -207,7 +207,23 @@ def _print_report(report: dict) -> None:
 
 
 def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path]) -> None:
-    _missing("the deploy runtime (depthnav/deploy.py)")
+    """Shadow mode: the exported model on recorded frames, actions and latency per frame."""
+    import numpy as np
+
+    from .deploy import replay
+
+    if export_dir is None:
+        raise typer.BadParameter("--replay needs --export DIR", param_hint="--export")
+    actions, latency = replay(export_dir, frames)
+    console.print(f"{len(actions)} frames through {export_dir}: latency p50 {np.median(latency):.3f} ms, "
+                  f"p99 {np.percentile(latency, 99):.3f} ms (preprocessing + inference)")
+    console.print(f"v: mean {actions[:, 0].mean():.3f} m/s [{actions[:, 0].min():.3f}, {actions[:, 0].max():.3f}]; "
+                  f"w: mean {actions[:, 1].mean():.3f} rad/s [{actions[:, 1].min():.3f}, {actions[:, 1].max():.3f}]")
+    if json_path:
+        import json
+
+        json_path.write_text(json.dumps({"frames": len(actions), "latency_ms": latency.tolist(),
+                                         "actions": actions.tolist()}, indent=2))
 
 
 @app.command("ssim-check")
@@ -244,16 +260,89 @@ def ssim_check(
 
 @app.command()
 @cli_errors
-def bench() -> None:
-    """What the policy costs, and how fast the simulator and trainer run."""
-    _missing("bench")
+def bench(
+    device: Annotated[str, typer.Option(help="cpu (the only device measured here)")] = "cpu",
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default as for eval; else an untrained net)")] = None,
+    threads: Annotated[int, typer.Option(min=1, help="torch / ONNX Runtime threads for the latency figures")] = 1,
+    json_path: Annotated[Optional[Path], typer.Option("--json", help="write every figure as JSON")] = None,
+    sim: Annotated[bool, typer.Option("--sim", help="also: env steps/s per render path")] = False,
+    train: Annotated[bool, typer.Option("--train", help="also: training steps/s (collection, update, total)")] = False,
+    quick: Annotated[bool, typer.Option(help="few iterations (for tests); figures are rough")] = False,
+    curriculum: Annotated[Path, typer.Option(help="schedule for --train")] = Path("curricula/paper.yaml"),
+) -> None:
+    """What the policy costs (FLOPs, latency, memory) and how fast the simulator and trainer run."""
+    from .bench import run_bench, write_json
+    from .errors import CheckpointError
+    from .evaluate import default_checkpoint
+
+    if device != "cpu":
+        raise typer.BadParameter(f"only cpu is supported here, got '{device}'", param_hint="--device")
+    if checkpoint is None:
+        try:
+            checkpoint = default_checkpoint()
+        except CheckpointError:
+            checkpoint = None
+    report = run_bench(checkpoint, threads, sim, train, quick, curriculum)
+    _print_bench(report)
+    if json_path:
+        write_json(report, json_path)
+
+
+def _print_bench(r: dict) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"bench (cpu, {r['threads']} thread(s), batch 1){' [quick]' if r['quick'] else ''}")
+    for col in ("figure", "our CNN", "ResNet-18", "ratio"):
+        table.add_column(col, justify="right" if col != "figure" else "left")
+    ours, res = r["policy"], r["resnet18"]
+    table.add_row("parameters", f"{ours['parameters']:,}", f"{res['parameters']:,}", f"{res['parameters'] / ours['parameters']:.1f}x")
+    table.add_row("FLOPs / inference", f"{ours['flops'] / 1e6:.2f} M", f"{res['flops'] / 1e6:.1f} M", f"{res['flops'] / ours['flops']:.0f}x")
+    table.add_row("ONNX file", f"{ours['onnx_file_mb']:.2f} MB", f"{res['onnx_file_mb']:.1f} MB", "")
+    for key, label in (("torch_eager_ms", "torch eager"), ("onnxruntime_ms", "ONNX Runtime"), ("onnxruntime_int8_ms", "ONNX int8")):
+        table.add_row(f"{label} p50 / p99 (ms)", f"{ours[key]['p50']:.4f} / {ours[key]['p99']:.4f}",
+                      f"{res[key]['p50']:.3f} / {res[key]['p99']:.3f}", f"{r['speedup_vs_resnet18'][key]:.1f}x")
+    d = r["deploy"]
+    table.add_row("deploy process peak RSS", f"{d['peak_rss_mb']:.0f} MB", "", "")
+    table.add_row("deploy 640x360 frame p50 / p99", f"{d['frame_640x360_ms']['p50']:.3f} / {d['frame_640x360_ms']['p99']:.3f} ms", "", "")
+    console.print(table)
+    if "sim" in r:
+        console.print(f"sim (one core): direct {r['sim']['direct_steps_per_s']:.0f} steps/s, "
+                      f"native {r['sim']['native_steps_per_s']:.1f} steps/s")
+    if "train" in r:
+        t = r["train"]
+        console.print(f"train ({t['workers']} workers x {t['envs'] // t['workers']} envs, rollout {t['rollout_steps']}, "
+                      f"{t['epochs']} epochs): total {t['total_steps_per_s']:.0f} steps/s, collection "
+                      f"{t['collection_steps_per_s']:.0f}, update {t['update_steps_per_s']:.0f}")
 
 
 @app.command()
 @cli_errors
-def export() -> None:
-    """Export the deterministic actor to ONNX with a deployment contract."""
-    _missing("export")
+def export(
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default as for eval)")] = None,
+    out: Annotated[Path, typer.Option(help="export folder")] = Path("export"),
+    format_: Annotated[str, typer.Option("--format", help="onnx | torchscript")] = "onnx",
+    int8: Annotated[bool, typer.Option(help="also write a dynamic-int8 quantized ONNX model")] = True,
+    force: Annotated[bool, typer.Option(help="replace an existing export in --out")] = False,
+) -> None:
+    """Export the deterministic actor with a deployment contract, and check parity against torch."""
+    from .evaluate import default_checkpoint
+    from .export import ParityError, export as run
+
+    if format_ not in ("onnx", "torchscript"):
+        raise typer.BadParameter(f"expected onnx or torchscript, got '{format_}'", param_hint="--format")
+    source = checkpoint or default_checkpoint()
+    try:
+        contract = run(source, out, format_, force, int8)
+    except ParityError as exc:
+        err.print(f"export failed parity: {exc}", highlight=False)
+        raise typer.Exit(1) from None
+    console.print(f"exported {source} -> {out}/{contract['model']['file']} (contract.json, frames.npz)")
+    if "parity" in contract:
+        console.print(f"parity on {contract['parity']['frames']} recorded frames: max |torch - onnx| = "
+                      f"{contract['parity']['max_abs_diff']:.2e} (tolerance {contract['parity']['tolerance']:.0e})")
+    if "quantized" in contract:
+        console.print(f"int8 model: {contract['quantized']['file']}, max |torch - int8| = "
+                      f"{contract['quantized']['max_abs_diff']:.2e}")
 
 
 def main() -> None:  # pragma: no cover

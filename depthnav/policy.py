@@ -107,8 +107,8 @@ class DeterministicActor(nn.Module):
 
     def __init__(self, policy: ActorCritic):
         super().__init__()
-        self.policy = policy
+        self.trunk, self.head = policy.actor_trunk, policy.actor_head  # shared, not copied: no critic
+        self.squash = policy.squash
 
     def forward(self, obs: torch.Tensor) -> torch.Tensor:
-        mean = self.policy.actor_head(self.policy.actor_trunk(obs))[:, :2]
-        return self.policy.squash(mean)
+        return self.squash(self.head(self.trunk(obs))[:, :2])
