@@ -99,7 +99,7 @@ def parity(model: Path, actor: torch.nn.Module, observations: np.ndarray) -> flo
 def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], model_file: str) -> dict[str, Any]:
     cam = config.camera
     params = pipeline_params(cam, config.preprocess)
-    return {
+    contract = {
         "schema": CONTRACT_SCHEMA, "version": CONTRACT_VERSION, "created": datetime.now(timezone.utc).isoformat(),
         "depthnav": __version__, "torch": str(torch.__version__),
         "model": {"file": model_file, "input": "obs", "input_shape": [1, *shape], "input_dtype": "float32",
@@ -118,6 +118,7 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "control_hz": config.task.control_hz,
         "source": {"checkpoint": str(checkpoint), "sha256": sha256(checkpoint)},
     }
+    return json.loads(json.dumps(contract))  # exactly what contract.json will hold (tuples become lists)
 
 
 def export(checkpoint: Path, out: Path, fmt: str = "onnx", force: bool = False, int8: bool = True,

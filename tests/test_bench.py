@@ -1,0 +1,35 @@
+"""bench in quick mode writes every JSON key with real (positive, consistent) values."""
+
+from __future__ import annotations
+
+import json
+
+from typer.testing import CliRunner
+
+from depthnav.cli import app
+
+runner = CliRunner()
+
+
+def test_bench_quick_writes_every_key(tmp_path):
+    path = tmp_path / "bench.json"
+    result = runner.invoke(app, ["bench", "--device", "cpu", "--quick", "--sim", "--train", "--json", str(path)])
+    assert result.exit_code == 0, result.output
+    r = json.loads(path.read_text())
+    for model in ("policy", "resnet18"):
+        m = r[model]
+        assert m["parameters"] > 0 and m["flops"] > 0 and m["onnx_file_mb"] > 0
+        for key in ("torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms"):
+            assert 0 < m[key]["p50"] <= m[key]["p99"]
+    assert r["resnet18"]["flops"] > 50 * r["policy"]["flops"]
+    assert r["policy"]["parameters"] == 330_852  # actor only: what the robot runs
+    assert set(r["speedup_vs_resnet18"]) == {"torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms"}
+    assert r["deploy"]["peak_rss_mb"] > 10 and r["deploy"]["heavy_modules_loaded"] == "-"
+    assert r["sim"]["direct_steps_per_s"] > r["sim"]["native_steps_per_s"] > 0
+    t = r["train"]
+    assert t["total_steps_per_s"] < min(t["collection_steps_per_s"], t["update_steps_per_s"])
+
+
+def test_bench_refuses_other_devices():
+    result = runner.invoke(app, ["bench", "--device", "cuda"])
+    assert result.exit_code == 2 and "only cpu" in result.output

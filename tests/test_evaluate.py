@@ -1,0 +1,107 @@
+"""Evaluation: Wilson interval, each outcome on purpose, identical spawns, baselines, CLI report."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from depthnav import evaluate as ev
+from depthnav.cli import app
+from depthnav.env import DepthNavEnv
+
+from conftest import write_world
+
+runner = CliRunner()
+
+# 6 m straight corridor, 1.25 m wide: spawn at the west end, goal at the east end
+CORRIDOR = "\n".join(["#" * 26] + ["#SSSS" + "." * 17 + "GGG#"] * 5 + ["#" * 26])
+# an L: east along the bottom, then north to the goal
+ELL = "\n".join(["#" * 22] + ["#" * 16 + "GGGGG#"] * 4 + ["#" * 16 + "....." + "#"] * 8
+                + ["#SSS" + "." * 17 + "#"] * 5 + ["#" * 22])
+
+
+@pytest.mark.parametrize("k, n, lo, hi", [(7, 10, 0.3968, 0.8922), (0, 10, 0.0, 0.2775), (200, 200, 0.9812, 1.0),
+                                          (50, 100, 0.4038, 0.5962)])
+def test_wilson_interval_known_values(k, n, lo, hi):
+    a, b = ev.wilson_interval(k, n)
+    assert a == pytest.approx(lo, abs=1e-4) and b == pytest.approx(hi, abs=1e-4)
+
+
+class Constant:
+    name = "constant"
+
+    def __init__(self, v, w):
+        self.action = np.array([v, w], np.float32)
+
+    def reset(self, env):
+        pass
+
+    def act(self, obs, env):
+        return self.action
+
+
+@pytest.fixture(scope="module")
+def corridor(tmp_path_factory):
+    return str(write_world(tmp_path_factory.mktemp("w") / "straight.yaml", CORRIDOR, name="straight"))
+
+
+def test_success_collision_and_timeout_on_purpose(corridor):
+    setup = ev.eval_setup(None, time_limit_s=60)
+    env = DepthNavEnv(corridor, setup.camera, setup.preprocess, setup.task)
+    success = ev.run_episode(env, ev.make_controller("map", setup), seed=1)
+    assert success.outcome == "success" and success.nav_time_s > 10
+    env.reset(seed=1)
+    crash = ev.run_episode(env, Constant(0.22, 0.35), seed=1)  # a tight circle in a 1.25 m corridor hits a wall
+    assert crash.outcome == "collision" and crash.hit_class == "wall"
+    short = DepthNavEnv(corridor, setup.camera, setup.preprocess, ev.eval_setup(None, 2.0).task)
+    idle = ev.run_episode(short, Constant(0.0, 0.0), seed=1)
+    assert idle.outcome == "timeout" and idle.steps == 20
+    report = ev.summarize([success, crash, idle], {"policy": "mixed"})
+    assert report["success_rate"] == report["collision_rate"] == report["timeout_rate"] == pytest.approx(1 / 3)
+    assert report["collisions_by_class"]["wall"] == 1
+
+
+def test_every_policy_meets_identical_spawns():
+    setup = ev.eval_setup(None, time_limit_s=3)
+    spawns = []
+    for controller in (ev.make_controller("reactive", setup), ev.make_controller("map", setup), Constant(0.1, 0.0)):
+        results, _ = ev.evaluate("corridor", controller, setup, episodes=4, seed=5)
+        spawns.append([r.spawn for r in results])
+    assert spawns[0] == spawns[1] == spawns[2]
+    assert len(set(spawns[0])) == 4
+
+
+@pytest.mark.parametrize("kind", ["reactive", "map"])
+def test_baselines_solve_a_simple_world(tmp_path, kind):
+    world = str(write_world(tmp_path / "ell.yaml", ELL, name="ell"))
+    setup = ev.eval_setup(None, time_limit_s=120)
+    results, timing = ev.evaluate(world, ev.make_controller(kind, setup), setup, episodes=5, seed=0)
+    assert sum(r.outcome == "success" for r in results) >= 4, [r.outcome for r in results]
+    assert timing["decision_ms_p50"] > 0
+
+
+def test_eval_cli_writes_json_plot_and_video(tmp_path):
+    paths = {k: tmp_path / f"out.{k}" for k in ("json", "png", "gif")}
+    result = runner.invoke(app, ["eval", "--world", "maze", "--policy", "map", "--episodes", "2", "--time-limit", "20",
+                                 "--json", str(paths["json"]), "--plot", str(paths["png"]), "--video", str(paths["gif"])])
+    assert result.exit_code == 0, result.output
+    report = json.loads(paths["json"].read_text())
+    for key in ("episodes", "success_rate", "success_ci95", "collision_rate", "collisions_by_class", "timeout_rate",
+                "mean_nav_time_s", "mean_path_length_m", "mean_abs_angular_velocity", "spin_rate", "policy", "checkpoint"):
+        assert key in report
+    assert set(report["collisions_by_class"]) == {"person", "cabinet", "box", "brick", "wall"}
+    assert paths["png"].read_bytes()[:4] == b"\x89PNG" and paths["gif"].read_bytes()[:3] == b"GIF"
+
+
+def test_eval_bad_input(tmp_path, monkeypatch):
+    result = runner.invoke(app, ["eval", "--world", "atlantis"])
+    assert result.exit_code == 2 and "no world named 'atlantis'" in result.output
+    result = runner.invoke(app, ["eval", "--checkpoint", str(tmp_path / "none.pt")])
+    assert result.exit_code == 2 and "no such checkpoint" in result.output
+    monkeypatch.setattr(ev, "PAPER_CHECKPOINT", tmp_path / "paper.pt")
+    monkeypatch.chdir(tmp_path)
+    result = runner.invoke(app, ["eval"])
+    assert result.exit_code == 2 and "no checkpoint" in result.output

@@ -1,0 +1,129 @@
+"""Export and the torch-free deploy runtime: contract, parity, refusals, Navigator == torch policy."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from depthnav import checkpoint as ckpt
+from depthnav.cli import app
+from depthnav.config import RunConfig, StageConfig
+from depthnav.deploy import Navigator
+from depthnav.env import pipeline_params
+from depthnav.errors import FrameError
+from depthnav.export import export
+from depthnav.policy import ActorCritic, DeterministicActor
+from depthnav.preprocess import Pipeline
+
+runner = CliRunner()
+
+
+@pytest.fixture(scope="module")
+def exported(tmp_path_factory):
+    """A (randomly initialised, so outputs vary) policy checkpoint and its ONNX export."""
+    base = tmp_path_factory.mktemp("export")
+    torch.manual_seed(0)
+    config = RunConfig(stages=(StageConfig(name="a", world="maze", max_steps=1),))
+    policy = ActorCritic(config.network, (1, 27, 64), 0.22, 0.5)
+    with torch.no_grad():
+        policy.actor_head.weight.mul_(100)  # make the actions depend visibly on the frame
+        policy.actor_trunk[-2].weight.mul_(10)
+    path = base / "policy.pt"
+    ckpt.save(path, ckpt.policy_payload(policy, config))
+    out = base / "export"
+    contract = export(path, out, frames=8)
+    return path, out, contract, policy, config
+
+
+def test_contract_holds_everything_a_robot_needs(exported):
+    path, out, contract, _, _ = exported
+    assert (out / "policy.onnx").stat().st_size < 2.5e6
+    assert contract["model"]["input_shape"] == [1, 1, 27, 64] and contract["model"]["output_shape"] == [1, 2]
+    assert contract["preprocessing"]["size"] == [64, 36] and contract["preprocessing"]["keep_rows"] == 27
+    assert contract["preprocessing"]["noise"] is False
+    assert contract["grayscale"]["gray_max_m"] == 7.3
+    assert contract["camera"]["width"] == 640 and contract["camera"]["hfov_deg"] == 87.0
+    assert contract["limits"] == {"v_max": 0.22, "w_max": 0.5} and contract["control_hz"] == 10.0
+    assert contract["source"]["sha256"] == ckpt_hash(path)
+    assert contract["parity"]["max_abs_diff"] <= 1e-5 and contract["parity"]["passed"]
+    assert "max_abs_diff" in contract["quantized"]
+    assert json.loads((out / "contract.json").read_text()) == contract
+
+
+def ckpt_hash(path):
+    import hashlib
+
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def test_deploy_imports_without_torch_or_pybullet():
+    code = ("import sys; import depthnav.deploy; "
+            "bad = [m for m in ('torch', 'pybullet', 'matplotlib') if m in sys.modules]; "
+            "assert not bad, bad; print('clean')")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0 and "clean" in out.stdout, out.stderr
+
+
+def test_navigator_on_uint16_frame_equals_the_torch_policy(exported):
+    _, out, _, policy, config = exported
+    nav = Navigator.from_export(out)
+    frames = np.load(out / "frames.npz")["frames"]
+    actor = DeterministicActor(policy).eval()
+    pipeline = Pipeline(pipeline_params(config.camera, config.preprocess))
+    near = np.full((360, 640), 400, np.uint16)
+    far = np.tile(np.linspace(500, 6000, 640).astype(np.uint16), (360, 1))
+    actions = []
+    for frame in [*frames, near, far]:
+        obs = pipeline(frame.astype(np.float32) / 1000.0)
+        with torch.no_grad():
+            expected = actor(torch.from_numpy(obs[None]))[0].numpy()
+        got = np.array(nav.act(frame))
+        assert np.abs(got - expected).max() <= 1e-5
+        actions.append(got)
+    assert np.abs(actions[-1] - actions[-2]).max() > 1e-3  # the frames really drive different commands
+    big = np.kron(frames[0], np.ones((2, 2), np.uint16))  # 1280x720: same aspect, any resolution
+    assert np.isfinite(nav.act(big)).all()
+
+
+@pytest.mark.parametrize("frame, message", [
+    (np.zeros((360, 640, 3), np.uint16), "2-D depth frame"),
+    (np.ones((360, 640), np.float32), "uint16"),
+    (np.ones((480, 480), np.uint16), "aspect"),
+    (np.zeros((360, 640), np.uint16), "all holes"),
+])
+def test_navigator_refuses_bad_frames(exported, frame, message):
+    with pytest.raises(FrameError, match=message):
+        Navigator.from_export(exported[1]).act(frame)
+
+
+def test_export_refuses_non_empty_and_foreign_folders(exported, tmp_path):
+    path, out, _, _, _ = exported
+    before = (out / "contract.json").read_text()
+    result = runner.invoke(app, ["export", "--checkpoint", str(path), "--out", str(out)])
+    assert result.exit_code == 2 and "--force" in result.output
+    assert (out / "contract.json").read_text() == before
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "contract.json").write_text('{"schema": "someone.else"}')
+    result = runner.invoke(app, ["export", "--checkpoint", str(path), "--out", str(foreign), "--force"])
+    assert result.exit_code == 2 and "foreign contract" in result.output
+    assert (foreign / "contract.json").read_text() == '{"schema": "someone.else"}'
+
+
+def test_replay_shadow_mode(exported, tmp_path):
+    _, out, _, _, _ = exported
+    result = runner.invoke(app, ["eval", "--replay", str(out / "frames.npz"), "--export", str(out),
+                                 "--json", str(tmp_path / "r.json")])
+    assert result.exit_code == 0, result.output
+    report = json.loads((tmp_path / "r.json").read_text())
+    assert report["frames"] == 8 and len(report["actions"]) == 8 and min(report["latency_ms"]) > 0
+    empty = tmp_path / "empty.npz"
+    np.savez(empty, depth=np.zeros(3))
+    result = runner.invoke(app, ["eval", "--replay", str(empty), "--export", str(out)])
+    assert result.exit_code == 2 and "no 'frames' array" in result.output
