@@ -114,11 +114,6 @@ def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by
     _run_training(lambda report: training.resume(run_dir, report), run_dir, None)
 
 
-def _missing(part: str) -> None:
-    err.print(f"not built yet: {part}", highlight=False)
-    raise typer.Exit(1)
-
-
 @app.command("eval")
 @cli_errors
 def eval_(
