@@ -31,14 +31,14 @@ grid: |
   #SSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSSS#
   ####################################################
 obstacles:
-  - {kind: person, at: [3.0, 1.3], jitter_m: 0.2}
+  - {kind: person, at: [3.0, 1.1], jitter_m: 0.35}
   - {kind: cabinet, at: [5.5, 0.5], yaw_deg: 0, jitter_m: 0.1}
-  - {kind: box, at: [7.5, 1.3], yaw_deg: 20, jitter_m: 0.2}
-  - {kind: brick, at: [9.5, 0.7], yaw_deg: 90, jitter_m: 0.2}
-  - {kind: person, at: [12.2, 2.5], jitter_m: 0.2}
-  - {kind: box, at: [11.7, 4.0], jitter_m: 0.2}
+  - {kind: box, at: [7.5, 1.2], yaw_deg: 20, jitter_m: 0.3}
+  - {kind: brick, at: [9.5, 0.9], yaw_deg: 90, jitter_m: 0.35}
+  - {kind: person, at: [12.0, 2.5], jitter_m: 0.35}
+  - {kind: box, at: [11.8, 4.0], jitter_m: 0.3}
   - {kind: cabinet, at: [9.0, 5.5], yaw_deg: 0, jitter_m: 0.1}
-  - {kind: brick, at: [6.5, 4.9], jitter_m: 0.3}
-  - {kind: person, at: [4.0, 4.7], jitter_m: 0.2}
-  - {kind: box, at: [1.2, 3.5], yaw_deg: 45, jitter_m: 0.2}
-  - {kind: brick, at: [0.8, 2.2], jitter_m: 0.2}
+  - {kind: brick, at: [6.5, 5.0], jitter_m: 0.35}
+  - {kind: person, at: [4.0, 4.9], jitter_m: 0.35}
+  - {kind: box, at: [1.0, 3.5], yaw_deg: 45, jitter_m: 0.3}
+  - {kind: brick, at: [1.0, 2.2], jitter_m: 0.35}
