@@ -94,28 +94,29 @@ def deploy_figures(export_dir: Path, calls: int) -> dict[str, Any]:
             "heavy_modules_loaded": mods}
 
 
-def sim_figures(steps: int, native_steps: int, world: str = "corridor") -> dict[str, Any]:
-    """Env steps/s (physics + render + pipeline) on one core, per render path."""
+def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze", "corridor")) -> dict[str, Any]:
+    """Env steps/s (physics + render + pipeline, resets included) on one core, per world and render path."""
     from dataclasses import replace
 
     from .config import CameraConfig
     from .env import DepthNavEnv
 
     result = {}
-    for path, n in (("direct", steps), ("native", native_steps)):
-        env = DepthNavEnv(world, replace(CameraConfig(), render=path), train=True)
-        env.reset(seed=0)
-        rng = np.random.default_rng(0)
-        rates = []
-        for _ in range(3):
-            t = time.perf_counter()
-            for _ in range(n):
-                action = np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32)
-                if any(env.step(action)[2:4]):
-                    env.reset()
-            rates.append(n / (time.perf_counter() - t))
-        env.close()
-        result[f"{path}_steps_per_s"] = float(np.median(rates))
+    for world in worlds:
+        for path, n in (("direct", steps), ("native", native_steps)):
+            env = DepthNavEnv(world, replace(CameraConfig(), render=path), train=True)
+            env.reset(seed=0)
+            rng = np.random.default_rng(0)
+            rates = []
+            for _ in range(3):
+                t = time.perf_counter()
+                for _ in range(n):
+                    action = np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32)
+                    if any(env.step(action)[2:4]):
+                        env.reset()
+                rates.append(n / (time.perf_counter() - t))
+            env.close()
+            result[f"{world}_{path}_steps_per_s"] = float(np.median(rates))
     return result
 
 

@@ -301,8 +301,9 @@ def _print_bench(r: dict) -> None:
     table.add_row("deploy 640x360 frame p50 / p99", f"{d['frame_640x360_ms']['p50']:.3f} / {d['frame_640x360_ms']['p99']:.3f} ms", "", "")
     console.print(table)
     if "sim" in r:
-        console.print(f"sim (one core): direct {r['sim']['direct_steps_per_s']:.0f} steps/s, "
-                      f"native {r['sim']['native_steps_per_s']:.1f} steps/s")
+        s = r["sim"]
+        console.print("sim (one core, steps/s): " + ", ".join(
+            f"{k.removesuffix('_steps_per_s').replace('_', ' ')} {v:.0f}" for k, v in s.items()))
     if "train" in r:
         t = r["train"]
         console.print(f"train ({t['workers']} workers x {t['envs'] // t['workers']} envs, rollout {t['rollout_steps']}, "

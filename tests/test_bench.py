@@ -25,7 +25,8 @@ def test_bench_quick_writes_every_key(tmp_path):
     assert r["policy"]["parameters"] == 330_852  # actor only: what the robot runs
     assert set(r["speedup_vs_resnet18"]) == {"torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms"}
     assert r["deploy"]["peak_rss_mb"] > 10 and r["deploy"]["heavy_modules_loaded"] == "-"
-    assert r["sim"]["direct_steps_per_s"] > r["sim"]["native_steps_per_s"] > 0
+    for world in ("maze", "corridor"):
+        assert r["sim"][f"{world}_direct_steps_per_s"] > r["sim"][f"{world}_native_steps_per_s"] > 0
     t = r["train"]
     assert t["total_steps_per_s"] < min(t["collection_steps_per_s"], t["update_steps_per_s"])
 
