@@ -237,7 +237,8 @@ def ssim_check(
     from .worlds import load_world_spec
 
     load_world_spec(world)
-    report, stages = run(world, frames, seed)
+    with console.status(f"rendering {frames} native frames in {world} ..."):
+        report, stages = run(world, frames, seed)
     table = Table(title=f"SSIM on {world}, {frames} frames (paper: 0.9547 original vs resized)")
     for col in ("comparison", "mean", "min", "max"):
         table.add_column(col, justify="right" if col != "comparison" else "left")
@@ -277,7 +278,9 @@ def bench(
             checkpoint = default_checkpoint()
         except CheckpointError:
             checkpoint = None
-    report = run_bench(checkpoint, threads, sim, train, quick, curriculum)
+    with console.status("benchmarking: model latencies, ResNet-18, deploy process"
+                        + (", simulator" if sim else "") + (", trainer" if train else "") + " ..."):
+        report = run_bench(checkpoint, threads, sim, train, quick, curriculum)
     _print_bench(report)
     if json_path:
         write_json(report, json_path)
@@ -328,7 +331,8 @@ def export(
         raise typer.BadParameter(f"expected onnx or torchscript, got '{format_}'", param_hint="--format")
     source = checkpoint or default_checkpoint()
     try:
-        contract = run(source, out, format_, force, int8)
+        with console.status(f"exporting {source}: recording frames, ONNX, parity check ..."):
+            contract = run(source, out, format_, force, int8)
     except ParityError as exc:
         err.print(f"export failed parity: {exc}", highlight=False)
         raise typer.Exit(1) from None
