@@ -9,6 +9,7 @@ Every integer that does not fit 64 bits (numpy's PCG64 state) is stored as a str
 
 from __future__ import annotations
 
+import hashlib
 import os
 import random
 from pathlib import Path
@@ -25,6 +26,15 @@ from .strictyaml import build, to_dict
 
 SCHEMA = "depthnav.checkpoint"
 VERSION = 1
+
+
+def sha256(path: Path) -> str:
+    """Hex digest of a file (the provenance of exports and initialised runs)."""
+    digest = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
 
 
 def rng_state() -> dict[str, Any]:

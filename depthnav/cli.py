@@ -91,6 +91,7 @@ def train(
     max_steps: Annotated[Optional[int], typer.Option("--max-steps", help="stop the whole run after this many env steps")] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a config key: KEY.PATH=VALUE")] = None,
     force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
+    init: Annotated[Optional[Path], typer.Option(help="start from this checkpoint's policy weights (same network)")] = None,
 ) -> None:
     """Train a policy through a curriculum's stages with PPO."""
     from .config import load_run_config
@@ -101,7 +102,7 @@ def train(
     if max_steps is not None and max_steps < 1:
         raise typer.BadParameter("must be >= 1", param_hint="--max-steps")
     run_dir = run_dir or Path("runs") / f"{curriculum.stem}-seed{config.seed}"
-    _run_training(lambda report: training.start(config, run_dir, max_steps, force, report), run_dir,
+    _run_training(lambda report: training.start(config, run_dir, max_steps, force, report, init), run_dir,
                   _total_steps(config, max_steps))
 
 

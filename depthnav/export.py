@@ -10,7 +10,6 @@ rate, source checkpoint and its sha256, parity figures) and frames.npz: simulate
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import shutil
 import warnings
@@ -24,7 +23,7 @@ import torch
 
 from . import __version__
 from .camera import intrinsics
-from .checkpoint import load_policy
+from .checkpoint import load_policy, sha256
 from .config import RunConfig
 from .deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
 from .env import DepthNavEnv, pipeline_params
@@ -32,14 +31,6 @@ from .errors import RunDirError
 from .policy import ActorCritic, DeterministicActor
 
 PARITY_TOLERANCE = 1e-5
-
-
-def sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 def prepare_folder(out: Path, force: bool) -> None:

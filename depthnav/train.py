@@ -270,8 +270,12 @@ def seed_everything(seed: int) -> None:
     torch.manual_seed(seed)
 
 
-def start(config: RunConfig, run_dir: Path, max_steps: int | None, force: bool, report: Callable[[dict], None]) -> Trainer:
-    """Set up a fresh run directory and run it to its end."""
+def start(config: RunConfig, run_dir: Path, max_steps: int | None, force: bool, report: Callable[[dict], None],
+          init: Path | None = None) -> Trainer:
+    """Set up a fresh run directory and run it to its end (the first stage from `init`'s weights, if given)."""
+    init_policy = None
+    if init is not None:  # read it before touching the run directory: a bad file must not cost a run
+        init_policy, _ = ckpt.policy_from(ckpt.load(init), init)
     if run_dir.exists() and any(run_dir.iterdir()):
         if not force:
             raise RunDirError(f"{run_dir}: run directory exists; continue it with `depthnav resume {run_dir}` "
@@ -283,6 +287,14 @@ def start(config: RunConfig, run_dir: Path, max_steps: int | None, force: bool, 
     (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
     seed_everything(config.seed)
     trainer = Trainer(config, run_dir, Progress(max_steps=max_steps), report)
+    if init_policy is not None:
+        if tuple(init_policy.input_shape) != tuple(trainer.obs_shape):
+            raise CheckpointError(f"{init}: input {init_policy.input_shape} does not fit this run's {trainer.obs_shape}")
+        try:
+            trainer.policy.load_state_dict(init_policy.state_dict())
+        except RuntimeError:
+            raise CheckpointError(f"{init}: weights do not fit this run's network") from None
+        (run_dir / "init.txt").write_text(f"first stage initialised from {init} (sha256 {ckpt.sha256(init)})\n")
     trainer.run()
     return trainer
 

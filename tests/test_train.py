@@ -177,3 +177,21 @@ def test_bad_checkpoints_are_one_line_errors(reference_run, tmp_path, kind, expe
 def test_resume_without_a_checkpoint(tmp_path):
     result = runner.invoke(app, ["resume", str(tmp_path)])
     assert result.exit_code == 2 and "no checkpoint to resume from" in result.output
+
+
+def test_init_starts_from_a_checkpoints_weights(reference_run, tmp_path):
+    curriculum, reference = reference_run
+    source = reference / "checkpoints" / "stage1_second.pt"
+    run_dir = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(run_dir), "--init", str(source),
+                                 "--max-steps", "1"])
+    assert result.exit_code == 0, result.output
+    assert ckpt.sha256(source) in (run_dir / "init.txt").read_text()
+    start = ckpt.load(source)["policy"]
+    after = ckpt.load(run_dir / "checkpoints" / "latest.pt")["policy"]  # one update of 4 small Adam steps later
+    key = "actor_trunk.0.0.weight"
+    assert (after[key] - start[key]).abs().max() < 0.01  # a fresh init (uniform, bound 0.2) would be far off
+    bad = tmp_path / "bad.pt"
+    bad.write_bytes(b"")
+    result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(tmp_path / "other"), "--init", str(bad)])
+    assert result.exit_code == 2 and "empty file" in result.output and not (tmp_path / "other").exists()
