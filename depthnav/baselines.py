@@ -76,7 +76,7 @@ class MapPlanner:
 
     name = "map"
 
-    def __init__(self, task: TaskConfig, lookahead_m: float = 0.35, margin_m: float = 0.05):
+    def __init__(self, task: TaskConfig, lookahead_m: float = 0.35, margin_m: float = 0.1):
         self.task, self.lookahead, self.margin = task, lookahead_m, margin_m
         self.path: np.ndarray | None = None
 

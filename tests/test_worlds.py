@@ -52,3 +52,16 @@ def test_bad_world_files(tmp_path, grid, obstacles, expected):
 def test_unknown_world_name():
     with pytest.raises(ConfigError, match="no world named 'mase'"):
         load_world_spec("mase")
+
+
+def test_every_unseen_episode_has_a_ground_truth_path():
+    """The test world is fair: jittered obstacles never shut both ways round the loop."""
+    from depthnav.baselines import plan
+    from depthnav.env import DepthNavEnv
+    from depthnav.robot import RADIUS_M
+
+    env = DepthNavEnv("unseen")
+    for seed in range(10_000, 10_020):  # the first seeds `depthnav eval` uses
+        env.reset(seed=seed)
+        assert plan(env.world, (env.robot.pose.x, env.robot.pose.y), RADIUS_M + 0.1) is not None, seed
+    env.close()
