@@ -130,6 +130,7 @@ def eval_(
     video: Annotated[Optional[Path], typer.Option(help="GIF/MP4 of the first episode: depth input and top-down view")] = None,
     replay: Annotated[Optional[Path], typer.Option(help="shadow mode: run an export on recorded frames (.npz)")] = None,
     export_dir: Annotated[Optional[Path], typer.Option("--export", help="export folder for --replay")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task config, e.g. preprocess.inpaint=false")] = None,
 ) -> None:
     """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
     if replay is not None:
@@ -145,6 +146,8 @@ def eval_(
     if policy == "learned" or checkpoint is not None:
         source = checkpoint or ev.default_checkpoint()
         model, config, _ = load_policy(source)
+    if set_:
+        config = ev.override(config, set_)
     setup = ev.eval_setup(config, time_limit)
     controller = ev.make_controller(policy, setup, model, stochastic)
     recorder = None
@@ -159,7 +162,8 @@ def eval_(
         results, timing = ev.evaluate(world, controller, setup, episodes, seed, lambda i: bar.update(task, completed=i),
                                       recorder.on_step if recorder else None)
     report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
-                                    "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic, **timing})
+                                    "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic,
+                                    "overrides": list(set_ or []), **timing})
     _print_report(report)
     if json_path:
         import json

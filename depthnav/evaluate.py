@@ -17,7 +17,7 @@ import numpy as np
 
 from .config import CameraConfig, PreprocessConfig, RunConfig, TaskConfig
 from .env import DepthNavEnv
-from .errors import CheckpointError
+from .errors import CheckpointError, ConfigError
 from .worlds import OBSTACLE_CLASSES, WALL
 
 PAPER_CHECKPOINT = Path(__file__).resolve().parent.parent / "checkpoints" / "paper.pt"
@@ -156,6 +156,19 @@ def eval_setup(config: RunConfig | None, time_limit_s: float) -> EvalSetup:
     task = config.task if config else TaskConfig()
     steps = max(1, int(round(time_limit_s * task.control_hz)))
     return EvalSetup(camera, preprocess, replace(task, max_episode_steps=steps))
+
+
+def override(config: RunConfig | None, items: list[str]) -> RunConfig:
+    """Eval-time --set overrides of the sensor, pipeline or task (never the network)."""
+    from .strictyaml import build, parse_scalar, set_path, to_dict
+
+    data = to_dict(config) if config else {"stages": [{"name": "eval", "world": "maze", "max_steps": 1}]}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or key.split(".")[0] not in ("camera", "preprocess", "task"):
+            raise ConfigError(f"--set {item}: expected camera.*, preprocess.* or task.* KEY=VALUE")
+        set_path(data, key, parse_scalar(value), "--set")
+    return build(RunConfig, data, "--set")
 
 
 def make_controller(kind: str, setup: EvalSetup, policy=None, stochastic: bool = False) -> Controller:
