@@ -105,6 +105,12 @@ class Trainer:
 
     # -- the loop -----------------------------------------------------------------------------------
     def run(self, env_states: list[dict] | None = None, obs: np.ndarray | None = None) -> None:
+        try:
+            self._run(env_states, obs)
+        finally:  # also on Ctrl-C: summary.json says how far the run got ("finished": false)
+            self.write_summary()
+
+    def _run(self, env_states: list[dict] | None, obs: np.ndarray | None) -> None:
         cfg, pr = self.config, self.progress
         while pr.stage < len(cfg.stages) and not self.capped():
             stage = cfg.stages[pr.stage]
@@ -130,7 +136,6 @@ class Trainer:
                         break
             finally:
                 vec.close()
-        self.write_summary()
 
     def capped(self) -> bool:
         return self.progress.max_steps is not None and self.progress.step >= self.progress.max_steps

@@ -116,7 +116,9 @@ def test_ctrl_c_keeps_a_checkpoint_and_exits_130(tiny_curriculum, tmp_path):
     assert f"depthnav resume {run_dir}" in stderr.replace("\n", "")
     # the checkpoint is the last finished update (the second row may be written just before its save)
     assert ckpt.load(run_dir / "checkpoints" / "latest.pt")["progress"]["update"] >= 1
+    assert json.loads((run_dir / "summary.json").read_text())["finished"] is False
     assert run_cli("resume", str(run_dir)).returncode == 0
+    assert json.loads((run_dir / "summary.json").read_text())["finished"] is True
 
 
 def test_nan_loss_stops_and_keeps_the_last_good_checkpoint(tiny_curriculum, tmp_path, monkeypatch):
