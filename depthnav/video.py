@@ -15,7 +15,7 @@ PIXELS_PER_CELL = 2  # map pixels per 5 cm
 class EpisodeRecorder:
     """Pass `recorder.on_step` to evaluate(); call save() after the first episode."""
 
-    def __init__(self, max_frames: int = 600):
+    def __init__(self, max_frames: int = 300):  # 30 s of 10 Hz; each composed frame is ~1.4 MB in memory
         self.frames: list[np.ndarray] = []
         self.path: list[tuple[float, float]] = []
         self.max_frames = max_frames

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from depthnav.config import ArtefactConfig, CameraConfig, PreprocessConfig
+from depthnav.config import ArtefactConfig, CameraConfig
 from depthnav.env import DepthNavEnv
 from depthnav.robot import Pose
 

@@ -12,7 +12,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from depthnav.env import DepthNavEnv, register_envs
-from depthnav.robot import MASS_KG, Pose
+from depthnav.robot import MASS_KG
 
 from conftest import write_world
 
