@@ -80,27 +80,34 @@ def _worker(conn: Any, specs: list[EnvSpec]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the trainer's to handle
     slots = [_Slot(spec) for spec in specs]
     try:
-        while True:
-            try:
-                cmd, arg = conn.recv()
-            except EOFError:
-                break
-            if cmd == "reset":
-                conn.send([slot.reset(seed) for slot, seed in zip(slots, arg)])
-            elif cmd == "step":
-                conn.send([slot.step(action) for slot, action in zip(slots, arg)])
-            elif cmd == "get_state":
-                conn.send([slot.get_state() for slot in slots])
-            elif cmd == "set_state":
-                for slot, state in zip(slots, arg):
-                    slot.set_state(state)
-                conn.send(True)
-            elif cmd == "close":
-                break
+        _serve(conn, slots)
+    except (BrokenPipeError, ConnectionResetError):
+        pass  # the trainer went away (Ctrl-C or kill): nothing left to answer
     finally:
         for slot in slots:
             slot.env.close()
         conn.close()
+
+
+def _serve(conn: Any, slots: list[_Slot]) -> None:
+    """Answer the trainer's commands until it closes the pipe or says close."""
+    while True:
+        try:
+            cmd, arg = conn.recv()
+        except EOFError:
+            break
+        if cmd == "reset":
+            conn.send([slot.reset(seed) for slot, seed in zip(slots, arg)])
+        elif cmd == "step":
+            conn.send([slot.step(action) for slot, action in zip(slots, arg)])
+        elif cmd == "get_state":
+            conn.send([slot.get_state() for slot in slots])
+        elif cmd == "set_state":
+            for slot, state in zip(slots, arg):
+                slot.set_state(state)
+            conn.send(True)
+        elif cmd == "close":
+            break
 
 
 class VecEnv:
