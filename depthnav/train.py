@@ -25,7 +25,7 @@ from .config import RunConfig, StageConfig
 from .errors import CheckpointError, RunDirError
 from .plots import learning_curve
 from .policy import ActorCritic
-from .ppo import RolloutBuffer, compute_gae, make_optimizer, ppo_update
+from .ppo import RolloutBuffer, UpdateStats, compute_gae, make_optimizer, ppo_update
 from .strictyaml import to_dict
 from .vecenv import EnvSpec, VecEnv
 
@@ -169,7 +169,7 @@ class Trainer:
                                cfg.ppo.gamma, cfg.ppo.gae_lambda)
         return buf.flat(adv, ret), obs
 
-    def update(self, batch: dict[str, torch.Tensor]):
+    def update(self, batch: dict[str, torch.Tensor]) -> UpdateStats:
         torch.set_num_threads(self.config.ppo.threads)
         stats = ppo_update(self.policy, self.optimizer, batch, self.config.ppo)
         self.progress.update += 1
@@ -202,7 +202,7 @@ class Trainer:
             for name, value in episode["terms"].items():
                 self.tb.add_scalar(f"{stage.name}/reward/{name}", value, pr.step)
 
-    def log_update(self, stage: StageConfig, stats, seconds: float, final: bool) -> None:
+    def log_update(self, stage: StageConfig, stats: UpdateStats, seconds: float, final: bool) -> None:
         pr = self.progress
         window = stage.target.window if stage.target else 100
         mean_return, free_rate = pr.rolling(window)
