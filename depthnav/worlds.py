@@ -175,7 +175,7 @@ class World:
             self.body_class[body] = ob.kind
             self.body_surface[body] = ob.surface
             self.obstacle_bodies.append(body)
-        self.poses: list[tuple[float, float, float]] = [(o.at[0], o.at[1], math.radians(o.yaw_deg)) for o in spec.obstacles]
+        self.poses: list[tuple[float, float, float]] = []
         self.static_map = self._rasterize_walls()
         self.place_obstacles(None)
         self.spawn_cells = [(r, c) for r, row in enumerate(self.rows) for c, ch in enumerate(row) if ch == "S"]
