@@ -35,6 +35,9 @@ def cli_errors(fn: Callable) -> Callable:
         except TrainingDiverged as exc:
             err.print(f"training stopped: {exc}; the last good checkpoint is kept", markup=False, highlight=False)
             raise typer.Exit(1) from None
+        except KeyboardInterrupt:  # outside a training loop (which says more): nothing half-written to keep
+            err.print("interrupted", highlight=False)
+            raise typer.Exit(130) from None
 
     return wrapper
 

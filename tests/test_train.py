@@ -114,7 +114,7 @@ def test_ctrl_c_keeps_a_checkpoint_and_exits_130(tiny_curriculum, tmp_path):
         time.sleep(0.02)
     proc.send_signal(signal.SIGINT)
     _, stderr = proc.communicate(timeout=60)
-    assert proc.returncode == 130
+    assert proc.returncode == 130, stderr[-2000:]
     assert f"depthnav resume {run_dir}" in stderr.replace("\n", "")
     # the checkpoint is the last finished update (the second row may be written just before its save)
     assert ckpt.load(run_dir / "checkpoints" / "latest.pt")["progress"]["update"] >= 1
