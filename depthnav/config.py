@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Literal, Optional
 
 from .errors import ConfigError
-from .strictyaml import build, check, load_yaml, parse_scalar, set_path
+from .strictyaml import apply_overrides, build, check, load_yaml
 
 V_MAX = 0.22  # TurtleBot3 Burger limits (m/s, rad/s): the robot cannot go beyond these
 W_MAX = 0.5
@@ -230,11 +230,7 @@ def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | 
         data = {}
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping at the top level")
-    for item in overrides or []:
-        if "=" not in item:
-            raise ConfigError(f"--set {item}: expected KEY=VALUE")
-        key, value = item.split("=", 1)
-        set_path(data, key, parse_scalar(value), str(path))
+    apply_overrides(data, overrides or [], str(path))
     config = build(RunConfig, data, path)
     if seed is not None:
         config = replace(config, seed=seed)

@@ -17,7 +17,7 @@ import numpy as np
 
 from .config import CameraConfig, PreprocessConfig, RunConfig, TaskConfig
 from .env import DepthNavEnv
-from .errors import CheckpointError, ConfigError
+from .errors import CheckpointError
 from .worlds import OBSTACLE_CLASSES, WALL
 
 PAPER_CHECKPOINT = Path(__file__).resolve().parent.parent / "checkpoints" / "paper.pt"
@@ -160,14 +160,10 @@ def eval_setup(config: RunConfig | None, time_limit_s: float) -> EvalSetup:
 
 def override(config: RunConfig | None, items: list[str]) -> RunConfig:
     """Eval-time --set overrides of the sensor, pipeline or task (never the network)."""
-    from .strictyaml import build, parse_scalar, set_path, to_dict
+    from .strictyaml import apply_overrides, build, to_dict
 
     data = to_dict(config) if config else {"stages": [{"name": "eval", "world": "maze", "max_steps": 1}]}
-    for item in items:
-        key, sep, value = item.partition("=")
-        if not sep or key.split(".")[0] not in ("camera", "preprocess", "task"):
-            raise ConfigError(f"--set {item}: expected camera.*, preprocess.* or task.* KEY=VALUE")
-        set_path(data, key, parse_scalar(value), "--set")
+    apply_overrides(data, items, "--set", sections=("camera", "preprocess", "task"))
     return build(RunConfig, data, "--set")
 
 

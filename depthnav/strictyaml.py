@@ -196,6 +196,17 @@ def set_path(data: dict, dotted: str, value: Any, source: str) -> None:
             raise ConfigError(f"{source}: --set {dotted}: '{'.'.join(parts[:i])}' is not a mapping")
 
 
+def apply_overrides(data: dict, items: list[str], source: str, sections: tuple[str, ...] | None = None) -> None:
+    """Apply --set KEY=VALUE items in order; `sections` limits which top-level keys may change."""
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or (sections is not None and key.split(".")[0] not in sections):
+            allowed = "KEY=VALUE" if sections is None else ", ".join(f"{s}.*" for s in sections[:-1]) + \
+                f" or {sections[-1]}.* KEY=VALUE"
+            raise ConfigError(f"--set {item}: expected {allowed}")
+        set_path(data, key, parse_scalar(value), source)
+
+
 def to_dict(obj: Any) -> Any:
     """A dataclass tree as plain YAML-able data (tuples become lists)."""
     if dataclasses.is_dataclass(obj):
