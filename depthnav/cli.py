@@ -118,6 +118,28 @@ def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by
     _run_training(lambda report: training.resume(run_dir, report), run_dir, None)
 
 
+@app.command()
+@cli_errors
+def distill(
+    config_path: Annotated[Path, typer.Argument(help="distillation YAML (e.g. curricula/student.yaml)")],
+    run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="output directory (default runs/<file>-seed<N>)")] = None,
+    force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
+) -> None:
+    """DAgger: distil a ranges teacher into the paper's depth CNN; student.pt is the best round on validation."""
+    from .distill import distill as run, load_distill_config
+
+    config = load_distill_config(config_path)
+    run_dir = run_dir or Path("runs") / f"{config_path.stem}-seed{config.seed}"
+
+    def report(row: dict) -> None:
+        console.print(f"round {row['round']}: beta {row['beta']}, {row['frames']:,} frames, loss {row['loss']:.4f}, "
+                      f"validation success {row['val_success']:.0%} collision {row['val_collision']:.0%} "
+                      f"(collect {row['collect_s']} s, fit {row['fit_s']} s, validate {row['val_s']} s)", highlight=False)
+
+    summary = run(config, run_dir, force, report)
+    console.print(f"distilled: {run_dir}/student.pt (best validation success {summary['best_val_success']:.0%})")
+
+
 @app.command("eval")
 @cli_errors
 def eval_(
@@ -140,11 +162,11 @@ def eval_(
         return _replay(replay, export_dir, json_path)
     from . import evaluate as ev
     from .checkpoint import load_policy
-    from .worlds import load_world_spec
+    from .worldgen import check_world
 
     if policy not in ("learned", "reactive", "map"):
         raise typer.BadParameter(f"expected learned, reactive or map, got '{policy}'", param_hint="--policy")
-    load_world_spec(world)  # unknown world: a clear error before anything runs
+    check_world(world)  # unknown world: a clear error before anything runs
     model, config, source = None, None, None
     if policy == "learned" or checkpoint is not None:
         source = checkpoint or ev.default_checkpoint()

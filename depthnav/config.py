@@ -13,6 +13,7 @@ from typing import Literal, Optional
 from .errors import ConfigError
 from .strictyaml import apply_overrides, build, check, load_yaml
 
+FAMILIES = ("loop", "route", "rooms", "hall")  # procedural world layouts (worldgen.py)
 V_MAX = 0.22  # TurtleBot3 Burger limits (m/s, rad/s): the robot cannot go beyond these
 W_MAX = 0.5
 
@@ -119,6 +120,22 @@ class TaskConfig:
 
 
 @dataclass(frozen=True)
+class ObservationConfig:
+    """What the policy sees: the depth pipeline's image (the paper), or privileged 2-D ranges (a teacher)."""
+
+    kind: Literal["depth", "ranges"] = "depth"
+    rays: int = 33  # ranges: rays over fov_deg, from the camera mount
+    fov_deg: float = 87.0  # the camera's horizontal field: the teacher sees only what the camera sees
+    max_range_m: float = 4.0
+    last_action: bool = True  # ranges: append the previous (v, w), scaled to [0, 1] x [-1, 1]
+
+    def __post_init__(self) -> None:
+        check(self.rays >= 2, "rays", f"must be >= 2, got {self.rays}")
+        check(0 < self.fov_deg <= 360, "fov_deg", f"must be in (0, 360] degrees, got {self.fov_deg}")
+        check(0.5 <= self.max_range_m <= 12, "max_range_m", f"must be in [0.5, 12] m, got {self.max_range_m}")
+
+
+@dataclass(frozen=True)
 class PPOConfig:
     """PPO hyperparameters; defaults are the paper's Table 1."""
 
@@ -185,6 +202,39 @@ class TargetConfig:
 
 
 @dataclass(frozen=True)
+class GeneratorConfig:
+    """Parameters of the procedural world generator (worldgen.py), a curriculum stage's `generator:` key."""
+
+    families: tuple[str, ...] = FAMILIES
+    width_m: tuple[float, float] = (0.8, 2.4)
+    narrow_prob: float = 0.3
+    narrow_width_m: tuple[float, float] = (0.6, 0.8)
+    size_m: tuple[float, float] = (6.0, 13.0)  # extent of the layout, each side
+    obstacles_per_10m2: float = 1.2
+    dark_wall_rate: float = 0.08  # share of wall face cells in dark runs
+    reflective_wall_rate: float = 0.06
+    dark_obstacle_rate: float = 0.1
+    reflective_obstacle_rate: float = 0.05
+    every_episodes: int = 1  # train split: a new world every K episodes
+
+    def __post_init__(self) -> None:
+        check(len(self.families) >= 1, "families", f"needs at least one of {', '.join(FAMILIES)}")
+        bad = [f for f in self.families if f not in FAMILIES]
+        check(not bad, "families", f"unknown {bad} (known: {', '.join(FAMILIES)})")
+        for name, lo_min, hi_max in (("width_m", 0.6, 4.0), ("narrow_width_m", 0.6, 1.2), ("size_m", 4.0, 30.0)):
+            lo, hi = getattr(self, name)
+            check(lo_min <= lo <= hi <= hi_max, name, f"must be [lo, hi] with {lo_min} <= lo <= hi <= {hi_max}, got {[lo, hi]}")
+        check(self.width_m[0] >= self.narrow_width_m[0], "width_m", "must start at or above narrow_width_m")
+        check(0 <= self.obstacles_per_10m2 <= 6, "obstacles_per_10m2", f"must be in [0, 6], got {self.obstacles_per_10m2}")
+        for name in ("narrow_prob", "dark_wall_rate", "reflective_wall_rate", "dark_obstacle_rate",
+                     "reflective_obstacle_rate"):
+            check(0 <= getattr(self, name) <= 1, name, f"must be in [0, 1], got {getattr(self, name)}")
+        check(self.dark_obstacle_rate + self.reflective_obstacle_rate <= 1, "dark_obstacle_rate",
+              "dark_obstacle_rate + reflective_obstacle_rate must be <= 1")
+        check(self.every_episodes >= 1, "every_episodes", f"must be >= 1, got {self.every_episodes}")
+
+
+@dataclass(frozen=True)
 class StageConfig:
     """One curriculum stage: a world and its stop criteria (whichever comes first)."""
 
@@ -194,6 +244,7 @@ class StageConfig:
     max_steps: Optional[int] = None
     target: Optional[TargetConfig] = None
     max_episode_steps: Optional[int] = None  # overrides task.max_episode_steps in this stage
+    generator: Optional[GeneratorConfig] = None  # world procedural:<split>: the generator's parameters (default if unset)
 
     def __post_init__(self) -> None:
         check(self.max_episodes is not None or self.max_steps is not None, "max_steps",
@@ -213,6 +264,7 @@ class RunConfig:
     camera: CameraConfig = field(default_factory=CameraConfig)
     preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
 
     def __post_init__(self) -> None:
         check(len(self.stages) >= 1, "stages", "needs at least one stage")
@@ -223,7 +275,8 @@ class RunConfig:
 
 def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> RunConfig:
     """Load a curriculum file, apply --set KEY=VALUE overrides and check every world exists."""
-    from .worlds import resolve_world  # late import: worlds imports config
+    from .worldgen import split_of  # late imports: both import config
+    from .worlds import resolve_world
 
     data = load_yaml(path)
     if data is None:
@@ -236,7 +289,8 @@ def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | 
         config = replace(config, seed=seed)
     for i, stage in enumerate(config.stages):
         try:
-            resolve_world(stage.world)
+            if split_of(stage.world) is None:
+                resolve_world(stage.world)
         except ConfigError as exc:
             raise ConfigError(f"{path}: stages[{i}].world: {exc}") from None
     return config

@@ -4,7 +4,13 @@ Reward (named terms in info["reward_terms"]): ``collision`` = -100 on a collisio
 v / (|w| + 0.1). Collision is either the paper's depth rule (more than 5% of the artefact-free
 frame's pixels at grayscale <= 7, i.e. within ~0.2 m) or a PyBullet contact; info["collision"] says
 which fired ("depth" first when both). A collision terminates and does not bootstrap; reaching
-max_episode_steps truncates. The depth rule reads the clean frame, as the paper's Gazebo camera had
+max_episode_steps truncates.
+
+With ``observation.kind: ranges`` (the privileged teacher) nothing is rendered: the observation is the
+ground-truth ranges over the camera's field (ranges.py) and the previous action, and the depth rule
+reads those ranges instead of a frame: more than 5% of the rays with an optical-axis depth within the
+rule's 0.2 m, the column-wise form of the pixel rule. Either kind offers `privileged_obs()`, the
+teacher's observation of the current state, for distillation. The depth rule reads the clean frame, as the paper's Gazebo camera had
 no holes: a hole (0) would otherwise count as "touching" on every dark wall.
 """
 
@@ -18,10 +24,12 @@ import numpy as np
 import pybullet as p
 
 from .camera import DepthCamera, apply_artefacts, render_size
-from .config import CameraConfig, PreprocessConfig, TaskConfig
+from .config import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
 from .preprocess import Pipeline, PipelineParams
+from .ranges import RangeSensor
 from .robot import RADIUS_M, Pose, Robot
-from .worlds import WALL, World, load_world_spec
+from .worlds import WALL, World, WorldSpec, load_world_spec
+from .worldgen import GeneratorConfig, generate, split_of
 
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
 
@@ -41,21 +49,27 @@ class DepthNavEnv(gym.Env):
     metadata = {"render_modes": []}
 
     def __init__(self, world: str = "maze", camera: CameraConfig | None = None,
-                 preprocess: PreprocessConfig | None = None, task: TaskConfig | None = None, train: bool = False):
+                 preprocess: PreprocessConfig | None = None, task: TaskConfig | None = None, train: bool = False,
+                 observation: ObservationConfig | None = None, generator: GeneratorConfig | None = None):
         self.camera_config = camera or CameraConfig()
+        self.observation = observation or ObservationConfig()
         self.preprocess_config = preprocess or PreprocessConfig()
         self.task = task or TaskConfig()
         self.train = train
         self.client = p.connect(p.DIRECT)
-        self.world = World(load_world_spec(world), self.client)
-        self.robot = Robot(self.client, ignore_bodies=(self.world.floor,))
-        scale = self.preprocess_config.scale if self.preprocess_config.resize else None
-        self.camera = DepthCamera(self.camera_config, self.client, render_size(self.camera_config, scale),
-                                  self.world.special_surface_bodies)
+        self.split = split_of(world)  # procedural:<split>, else None
+        self.generator = generator or GeneratorConfig()
+        self.world_index, self.world_episodes = 0, 0
+        self._build(generate(self.generator, self.split, 0) if self.split else load_world_spec(world))
         self.pipeline = Pipeline(pipeline_params(self.camera_config, self.preprocess_config))
-        low, high = self.pipeline.bounds
-        shape = self.pipeline.output_shape(self.camera.height, self.camera.width)
-        self.observation_space = gym.spaces.Box(low, high, shape, np.float32)
+        self.range_sensor = RangeSensor(self.observation, self.camera_config)
+        if self.observation.kind == "ranges":
+            low_r, high_r = self.privileged_bounds()
+            self.observation_space = gym.spaces.Box(low_r, high_r, None, np.float32)
+        else:
+            low, high = self.pipeline.bounds
+            shape = self.pipeline.output_shape(self.camera.height, self.camera.width)
+            self.observation_space = gym.spaces.Box(low, high, shape, np.float32)
         self.action_space = gym.spaces.Box(np.array([0.0, -self.task.w_max], np.float32),
                                            np.array([self.task.v_max, self.task.w_max], np.float32))
         self.dt = 1.0 / self.task.control_hz
@@ -63,24 +77,54 @@ class DepthNavEnv(gym.Env):
         self._touch_depth_m = rule_value + 0.5 * self.camera_config.gray_max_m / 255.0  # gray rounds to <= value
         self.steps = 0
         self.distance = 0.0
+        self.last_action = np.zeros(2, np.float32)
         self.last_depth: np.ndarray | None = None
         self.last_clean: np.ndarray | None = None
+
+    def _build(self, spec: WorldSpec) -> None:
+        """(Re)build the world, robot and camera in this env's client; a rebuild drops every old body."""
+        p.resetSimulation(physicsClientId=self.client)
+        self.world = World(spec, self.client)
+        self.robot = Robot(self.client, ignore_bodies=(self.world.floor,))
+        scale = self.preprocess_config.scale if self.preprocess_config.resize else None
+        self.camera = DepthCamera(self.camera_config, self.client, render_size(self.camera_config, scale),
+                                  self.world.special_surface_bodies)
+
+    def _next_world(self, seed: int | None) -> None:
+        """Procedural worlds: evaluation splits use world `seed` (identical episodes for every policy);
+        the train split draws a new world from the env's RNG every `every_episodes` episodes."""
+        if self.split is None:
+            return
+        if self.split != "train" and seed is not None:
+            index = int(seed)
+        elif self.split == "train" and self.world_episodes % self.generator.every_episodes != 0:
+            self.world_episodes += 1
+            return
+        else:
+            index = int(self.np_random.integers(2**31))
+        self.world_episodes = 1
+        if index != self.world_index or self.world.spec.name != f"procedural-{self.split}-{index}":
+            self.world_index = index
+            self._build(generate(self.generator, self.split, index))
 
     # -- gymnasium API -------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
+        self._next_world(seed)
         self.world.place_obstacles(self.np_random)
         x, y, yaw = self.world.sample_spawn(self.np_random, SPAWN_CLEARANCE_M)
         if options and "pose" in options:
             x, y, yaw = options["pose"]
         self.robot.set_pose(Pose(float(x), float(y), float(yaw)))
         self.steps, self.distance = 0, 0.0
+        self.last_action = np.zeros(2, np.float32)
         obs, _ = self._observe()
         return obs, self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         v = float(np.clip(action[0], 0.0, self.task.v_max))
         w = float(np.clip(action[1], -self.task.w_max, self.task.w_max))
+        self.last_action = np.array([v, w], np.float32)
         before = self.robot.pose
         hit = self.robot.drive(v, w, self.dt)
         self.steps += 1
@@ -98,7 +142,29 @@ class DepthNavEnv(gym.Env):
         return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
 
     # -- internals ------------------------------------------------------------------------------------
+    def privileged_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.observation.rays
+        low, high = np.zeros(n, np.float32), np.ones(n, np.float32)
+        if self.observation.last_action:
+            low, high = np.concatenate([low, [0.0, -1.0]]), np.concatenate([high, [1.0, 1.0]])
+        return low.astype(np.float32), high.astype(np.float32)
+
+    def privileged_obs(self, ranges: np.ndarray | None = None) -> np.ndarray:
+        """The teacher's observation now: ranges / max range, then the previous (v / v_max, w / w_max)."""
+        if ranges is None:
+            ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
+        obs = ranges / self.observation.max_range_m
+        if self.observation.last_action:
+            scaled = self.last_action / np.array([self.task.v_max, self.task.w_max], np.float32)
+            obs = np.concatenate([obs, scaled])
+        return obs.astype(np.float32)
+
     def _observe(self) -> tuple[np.ndarray, bool]:
+        if self.observation.kind == "ranges":
+            ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
+            near = np.count_nonzero(self.range_sensor.planar(ranges) <= self._touch_depth_m)
+            too_near = self.task.depth_rule and near > self.task.depth_rule_fraction * ranges.size
+            return self.privileged_obs(ranges), bool(too_near)
         clean, mask = self.camera.render(self.robot.pose)
         depth = apply_artefacts(clean, mask, self.camera.special, self.camera_config, self.np_random)
         self.last_clean, self.last_depth = clean, depth
@@ -128,13 +194,19 @@ class DepthNavEnv(gym.Env):
         pose = self.robot.pose
         rng = self.np_random.bit_generator.state
         return {"rng": _stringify(rng), "pose": [pose.x, pose.y, pose.yaw], "steps": self.steps,
-                "distance": self.distance, "obstacles": [list(q) for q in self.world.poses]}
+                "distance": self.distance, "obstacles": [list(q) for q in self.world.poses],
+                "last_action": [float(a) for a in self.last_action],
+                "world": [self.world_index, self.world_episodes]}
 
     def set_state(self, state: dict[str, Any]) -> None:
+        if self.split is not None:
+            self.world_index, self.world_episodes = state["world"]
+            self._build(generate(self.generator, self.split, self.world_index))
         self.np_random.bit_generator.state = _unstringify(state["rng"])
         self.world.set_poses(state["obstacles"])
         self.robot.set_pose(Pose(*state["pose"]))
         self.steps, self.distance = state["steps"], state["distance"]
+        self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):

@@ -15,7 +15,7 @@ from typing import Any, Callable, Protocol
 
 import numpy as np
 
-from .config import CameraConfig, PreprocessConfig, RunConfig, TaskConfig
+from .config import CameraConfig, ObservationConfig, PreprocessConfig, RunConfig, TaskConfig
 from .env import DepthNavEnv
 from .errors import CheckpointError
 from .worlds import OBSTACLE_CLASSES, WALL
@@ -147,6 +147,7 @@ class EvalSetup:
     camera: CameraConfig
     preprocess: PreprocessConfig
     task: TaskConfig
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
 
 
 def eval_setup(config: RunConfig | None, time_limit_s: float) -> EvalSetup:
@@ -155,7 +156,8 @@ def eval_setup(config: RunConfig | None, time_limit_s: float) -> EvalSetup:
     preprocess = config.preprocess if config else PreprocessConfig()
     task = config.task if config else TaskConfig()
     steps = max(1, int(round(time_limit_s * task.control_hz)))
-    return EvalSetup(camera, preprocess, replace(task, max_episode_steps=steps))
+    observation = config.observation if config else ObservationConfig()
+    return EvalSetup(camera, preprocess, replace(task, max_episode_steps=steps), observation)
 
 
 def override(config: RunConfig | None, items: list[str]) -> RunConfig:
@@ -181,7 +183,7 @@ def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int
              progress: Callable[[int], None] | None = None, on_step: Callable | None = None
              ) -> tuple[list[EpisodeResult], dict[str, float]]:
     """Run the episodes; also time the controller's decisions (ms per step, median and p99)."""
-    env = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False)
+    env = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False, observation=setup.observation)
     timings: list[float] = []
     act = controller.act
 

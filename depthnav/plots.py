@@ -85,3 +85,22 @@ def trajectories(world, results, out: Path, title: str) -> None:
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)
+
+
+def distill_curve(rows: list[dict], out: Path) -> None:
+    """DAgger rounds: imitation loss and validation success / collision rates."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6), dpi=110)
+    r = [row["round"] for row in rows]
+    a.plot(r, [row["loss"] for row in rows], "o-")
+    a.set_xlabel("DAgger round")
+    a.set_ylabel("imitation loss (last epoch)")
+    a.set_yscale("log")
+    b.plot(r, [row["val_success"] for row in rows], "o-", color="tab:green", label="success")
+    b.plot(r, [row["val_collision"] for row in rows], "o-", color="tab:red", label="collision")
+    b.set_xlabel("DAgger round")
+    b.set_ylabel(f"validation rate ({rows[0].get('val_episodes', '')} episodes)")
+    b.set_ylim(0, 1)
+    b.legend()
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)

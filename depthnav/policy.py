@@ -29,8 +29,13 @@ LOG_STD_FLOOR = 1e-3
 torch.distributions.Distribution.set_default_validate_args(False)  # argument checks cost more than the math here
 
 
-def conv_trunk(net: NetworkConfig, input_shape: tuple[int, int, int]) -> tuple[nn.Sequential, int]:
-    """Conv -> ReLU -> max-pool, twice, then FC 512 -> 256; returns the trunk and the flatten size."""
+def conv_trunk(net: NetworkConfig, input_shape: tuple[int, ...]) -> tuple[nn.Sequential, int]:
+    """Conv -> ReLU -> max-pool, twice, then FC 512 -> 256; returns the trunk and the flatten size.
+
+    A flat input (the privileged teacher's ranges) gets the same FC layers without the convolutions.
+    """
+    if len(input_shape) == 1:
+        return nn.Sequential(nn.Linear(input_shape[0], net.fc1), nn.ReLU(), nn.Linear(net.fc1, net.fc2), nn.ReLU()), input_shape[0]
     k1, k2 = net.conv1_kernel, net.conv2_kernel
     convs = nn.Sequential(
         nn.Conv2d(input_shape[0], net.conv1_channels, k1, net.conv1_stride, k1 // 2), nn.ReLU(), nn.MaxPool2d(2),
@@ -46,7 +51,7 @@ def conv_trunk(net: NetworkConfig, input_shape: tuple[int, int, int]) -> tuple[n
 class ActorCritic(nn.Module):
     """Actor (4 outputs: mean and std of v and w, before squashing) and critic (1 output)."""
 
-    def __init__(self, net: NetworkConfig, input_shape: tuple[int, int, int], v_max: float, w_max: float):
+    def __init__(self, net: NetworkConfig, input_shape: tuple[int, ...], v_max: float, w_max: float):
         super().__init__()
         self.input_shape = tuple(input_shape)
         self.actor_trunk, self.flatten_size = conv_trunk(net, self.input_shape)

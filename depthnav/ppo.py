@@ -50,8 +50,9 @@ class RolloutBuffer:
 
     def flat(self, advantages: np.ndarray, returns: np.ndarray) -> dict[str, torch.Tensor]:
         n = self.rewards.size
+        obs = torch.from_numpy(self.obs.reshape(n, *self.obs.shape[2:]))
         return {
-            "obs": torch.from_numpy(self.obs.reshape(n, *self.obs.shape[2:])).contiguous(memory_format=torch.channels_last),
+            "obs": obs.contiguous(memory_format=torch.channels_last) if obs.dim() == 4 else obs,
             "u": torch.from_numpy(self.u.reshape(n, 2)),
             "log_prob": torch.from_numpy(self.log_prob.reshape(n)),
             "advantages": torch.from_numpy(advantages.reshape(n)),

@@ -69,7 +69,8 @@ def stage_seeds(config: RunConfig, stage: int, n: int) -> list[int]:
 
 def env_spec(config: RunConfig, stage: StageConfig) -> EnvSpec:
     task = config.task if stage.max_episode_steps is None else replace(config.task, max_episode_steps=stage.max_episode_steps)
-    return EnvSpec(stage.world, config.camera, config.preprocess, task, train=True)
+    return EnvSpec(stage.world, config.camera, config.preprocess, task, train=True, observation=config.observation,
+                   generator=stage.generator)
 
 
 def stage_finished(stage: StageConfig, progress: Progress) -> str | None:
@@ -91,9 +92,7 @@ class Trainer:
 
     def __init__(self, config: RunConfig, run_dir: Path, progress: Progress, report: Callable[[dict], None]):
         self.config, self.run_dir, self.progress, self.report = config, run_dir, progress, report
-        from .env import DepthNavEnv  # one throwaway env tells the observation shape
-
-        probe = DepthNavEnv(config.stages[0].world, config.camera, config.preprocess, config.task)
+        probe = env_spec(config, config.stages[0]).make()  # one throwaway env tells the observation shape
         self.obs_shape = probe.observation_space.shape
         probe.close()
         self.policy = ActorCritic(config.network, self.obs_shape, config.task.v_max, config.task.w_max)

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from .config import CameraConfig, PreprocessConfig, TaskConfig
+from .config import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
 
 
 @dataclass
@@ -27,6 +27,14 @@ class EnvSpec:
     preprocess: PreprocessConfig
     task: TaskConfig
     train: bool = True
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+    generator: GeneratorConfig | None = None
+
+    def make(self):
+        """The env this spec describes (imported here: workers never need torch)."""
+        from .env import DepthNavEnv
+
+        return DepthNavEnv(self.world, self.camera, self.preprocess, self.task, self.train, self.observation, self.generator)
 
 
 @dataclass
@@ -42,9 +50,7 @@ class _Slot:
     """One env in a worker, with its episode in progress."""
 
     def __init__(self, spec: EnvSpec):
-        from .env import DepthNavEnv  # imported here: workers never need torch
-
-        self.env = DepthNavEnv(spec.world, spec.camera, spec.preprocess, spec.task, train=spec.train)
+        self.env = spec.make()
         self.tracker = EpisodeTracker()
 
     def reset(self, seed: int | None) -> np.ndarray:

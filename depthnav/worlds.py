@@ -49,9 +49,16 @@ class ObstacleSpec:
     yaw_deg: float = 0.0
     jitter_m: float = 0.0
     surface: Literal["normal", "dark", "reflective"] = "normal"
+    scale: float = 1.0  # size factor of the class's footprint and height (generated worlds vary it +-20%)
 
     def __post_init__(self) -> None:
         check(0 <= self.jitter_m <= 2, "jitter_m", f"must be in [0, 2] m, got {self.jitter_m}")
+        check(0.5 <= self.scale <= 1.5, "scale", f"must be in [0.5, 1.5], got {self.scale}")
+
+    @property
+    def size(self) -> tuple[float, float, float]:
+        """(width, depth, height) in metres."""
+        return tuple(self.scale * q for q in OBSTACLE_SIZES[self.kind])  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
@@ -126,10 +133,10 @@ def _wall_boxes(rows: list[str]) -> list[tuple[int, int, int, int, str]]:
     return boxes
 
 
-def footprint_polygon(kind: str, x: float, y: float, yaw: float, inflate: float = 0.0) -> np.ndarray:
+def footprint_polygon(ob: ObstacleSpec, x: float, y: float, yaw: float, inflate: float = 0.0) -> np.ndarray:
     """Corners (N x 2, metres) of an obstacle's footprint, grown by inflate."""
-    w, d, _ = OBSTACLE_SIZES[kind]
-    if kind == "person":
+    w, d, _ = ob.size
+    if ob.kind == "person":
         angles = np.linspace(0, 2 * np.pi, 16, endpoint=False)
         r = w / 2 + inflate
         return np.stack([x + r * np.cos(angles), y + r * np.sin(angles)], 1)
@@ -137,6 +144,27 @@ def footprint_polygon(kind: str, x: float, y: float, yaw: float, inflate: float 
     local = np.array([[hx, hy], [-hx, hy], [-hx, -hy], [hx, -hy]])
     rot = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
     return local @ rot.T + np.array([x, y])
+
+
+def wall_map(rows: list[str], cell_m: float) -> np.ndarray:
+    """uint8 map of the grid's walls at MAP_RES_M (row = y / MAP_RES_M: row 0 is y = 0, the south edge)."""
+    cells = np.array([[ch in GRID_CHARS for ch in row] for row in rows], np.uint8)[::-1]
+    k = int(round(cell_m / MAP_RES_M))
+    return np.kron(cells, np.ones((k, k), np.uint8))
+
+
+def occupancy_grid(walls: np.ndarray, obstacles: tuple[ObstacleSpec, ...], poses: list[tuple[float, float, float]],
+                   inflate_m: float, obstacle_inflate_m: float | None = None) -> np.ndarray:
+    """Walls grown by inflate_m plus obstacle footprints at `poses` grown by obstacle_inflate_m (default the same)."""
+    grid = walls.copy()
+    if inflate_m > 0:
+        k = 2 * int(math.ceil(inflate_m / MAP_RES_M)) + 1
+        grid = cv2.dilate(grid, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
+    grow = inflate_m if obstacle_inflate_m is None else obstacle_inflate_m
+    for ob, (x, y, yaw) in zip(obstacles, poses):
+        poly = footprint_polygon(ob, x, y, yaw, grow) / MAP_RES_M
+        cv2.fillPoly(grid, [np.round(poly).astype(np.int32)], 1)
+    return grid
 
 
 class World:
@@ -163,7 +191,7 @@ class World:
             self.body_surface[body] = surface
         self.obstacle_bodies: list[int] = []
         for ob in spec.obstacles:
-            w, d, h = OBSTACLE_SIZES[ob.kind]
+            w, d, h = ob.size
             if ob.kind == "person":
                 col = p.createCollisionShape(p.GEOM_CYLINDER, radius=w / 2, height=h, physicsClientId=client)
                 vis = p.createVisualShape(p.GEOM_CYLINDER, radius=w / 2, length=h, rgbaColor=COLOURS["person"],
@@ -176,7 +204,7 @@ class World:
             self.body_surface[body] = ob.surface
             self.obstacle_bodies.append(body)
         self.poses: list[tuple[float, float, float]] = []
-        self.static_map = self._rasterize_walls()
+        self.static_map = wall_map(self.rows, spec.cell_m)
         self.place_obstacles(None)
         self.spawn_cells = [(r, c) for r, row in enumerate(self.rows) for c, ch in enumerate(row) if ch == "S"]
         self.special_surface_bodies = [b for b, s in self.body_surface.items() if s != "normal"]
@@ -190,10 +218,6 @@ class World:
         """Centre y of grid row `row` (row 0 is the north edge)."""
         return (len(self.rows) - 1 - row + 0.5) * self.spec.cell_m
 
-    def _rasterize_walls(self) -> np.ndarray:
-        cells = np.array([[ch in GRID_CHARS for ch in row] for row in self.rows], np.uint8)[::-1]  # row 0 = y 0
-        k = int(round(self.spec.cell_m / MAP_RES_M))
-        return np.kron(cells, np.ones((k, k), np.uint8))
 
     def place_obstacles(self, rng: np.random.Generator | None) -> None:
         """Move jittered obstacles for a new episode (rng None: the file's positions)."""
@@ -211,20 +235,13 @@ class World:
         """Put every obstacle at (x, y, yaw) and redo the occupancy map."""
         self.poses = [tuple(q) for q in poses]
         for ob, body, (x, y, yaw) in zip(self.spec.obstacles, self.obstacle_bodies, self.poses):
-            p.resetBasePositionAndOrientation(body, [x, y, OBSTACLE_SIZES[ob.kind][2] / 2],
+            p.resetBasePositionAndOrientation(body, [x, y, ob.size[2] / 2],
                                               p.getQuaternionFromEuler([0, 0, yaw]), physicsClientId=self.client)
         self.occupancy = self.occupancy_map(0.0)
 
     def occupancy_map(self, inflate_m: float) -> np.ndarray:
         """uint8 map (row = y / MAP_RES_M, col = x / MAP_RES_M), 1 = occupied, grown by inflate_m."""
-        grid = self.static_map.copy()
-        if inflate_m > 0:
-            k = 2 * int(math.ceil(inflate_m / MAP_RES_M)) + 1
-            grid = cv2.dilate(grid, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (k, k)))
-        for ob, (x, y, yaw) in zip(self.spec.obstacles, self.poses):
-            poly = footprint_polygon(ob.kind, x, y, yaw, inflate_m) / MAP_RES_M
-            cv2.fillPoly(grid, [np.round(poly).astype(np.int32)], 1)
-        return grid
+        return occupancy_grid(self.static_map, self.spec.obstacles, self.poses, inflate_m)
 
     def is_free(self, x: float, y: float, clearance_m: float) -> bool:
         """True when a disc of radius clearance_m at (x, y) touches nothing on the map."""
