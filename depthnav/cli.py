@@ -156,6 +156,7 @@ def eval_(
     replay: Annotated[Optional[Path], typer.Option(help="shadow mode: run an export on recorded frames (.npz)")] = None,
     export_dir: Annotated[Optional[Path], typer.Option("--export", help="export folder for --replay")] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task config, e.g. preprocess.inpaint=false")] = None,
+    workers: Annotated[int, typer.Option(min=1, help="processes to spread the episodes over (results identical to 1)")] = 1,
 ) -> None:
     """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
     if replay is not None:
@@ -185,7 +186,7 @@ def eval_(
     with Progress(console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(f"{policy} on {world}", total=episodes)
         results, timing = ev.evaluate(world, controller, setup, episodes, seed, lambda i: bar.update(task, completed=i),
-                                      recorder.on_step if recorder else None)
+                                      recorder.on_step if recorder else None, workers)
     report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
                                     "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic,
                                     "overrides": list(set_ or []), **timing})
@@ -195,15 +196,9 @@ def eval_(
 
         json_path.write_text(json.dumps({**report, "per_episode": ev.results_json(results)}, indent=2))
     if plot:
-        import pybullet as pb
+        from .plots import trajectories_png
 
-        from .plots import trajectories
-        from .worlds import World
-
-        client = pb.connect(pb.DIRECT)
-        trajectories(World(load_world_spec(world), client), results, plot,
-                     f"{policy} on {world}: {report['success_rate']:.0%} success of {len(results)}")
-        pb.disconnect(client)
+        trajectories_png(world, results, plot, f"{policy} on {world}: {report['success_rate']:.0%} success of {len(results)}")
     if recorder:
         recorder.save(video)
 
@@ -249,6 +244,27 @@ def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path])
 
         json_path.write_text(json.dumps({"frames": len(actions), "latency_ms": latency.tolist(),
                                          "actions": actions.tolist()}, indent=2))
+
+
+world_app = typer.Typer(no_args_is_help=True, help="Look at worlds: hand-written ones and the procedural splits.")
+app.add_typer(world_app, name="world")
+
+
+@world_app.command("show")
+@cli_errors
+def world_show(
+    names: Annotated[list[str], typer.Argument(help="world names or YAML paths, or procedural:train|validation|test")],
+    png: Annotated[Path, typer.Option(help="where to write the picture")] = Path("worlds.png"),
+    index: Annotated[Optional[list[int]], typer.Option(help="procedural world indices (default 0)")] = None,
+) -> None:
+    """Draw worlds from above (walls, obstacles, spawn cells blue, goal green, dark and reflective walls)."""
+    from .plots import worlds_png
+    from .worldgen import check_world
+
+    for name in names:
+        check_world(name)
+    worlds_png(names, png, index)
+    console.print(f"wrote {png}")
 
 
 @app.command("ssim-check")

@@ -92,9 +92,11 @@ class DepthNavEnv(gym.Env):
 
     def _next_world(self, seed: int | None) -> None:
         """Procedural worlds: evaluation splits use world `seed` (identical episodes for every policy);
-        the train split draws a new world from the env's RNG every `every_episodes` episodes."""
+        the train split draws a new world from the env's RNG every `every_episodes` episodes (and at every seeded reset)."""
         if self.split is None:
             return
+        if seed is not None:
+            self.world_episodes = 0  # a seeded reset decides the world itself
         if self.split != "train" and seed is not None:
             index = int(seed)
         elif self.split == "train" and self.world_episodes % self.generator.every_episodes != 0:

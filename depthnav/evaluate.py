@@ -180,33 +180,68 @@ def make_controller(kind: str, setup: EvalSetup, policy=None, stochastic: bool =
 
 
 def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int, seed: int,
-             progress: Callable[[int], None] | None = None, on_step: Callable | None = None
+             progress: Callable[[int], None] | None = None, on_step: Callable | None = None, workers: int = 1
              ) -> tuple[list[EpisodeResult], dict[str, float]]:
-    """Run the episodes; also time the controller's decisions (ms per step, median and p99)."""
-    env = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False, observation=setup.observation)
+    """Run episodes seed .. seed + episodes - 1, over `workers` processes (1: in this process; a video's
+    on_step needs 1); also time the controller's decisions (ms per step, median and p99)."""
+    seeds = list(range(seed, seed + episodes))
+    results: list[EpisodeResult] = []
     timings: list[float] = []
+    if workers <= 1 or on_step is not None:
+        _init_worker(world, controller, setup, threads=None)
+        try:
+            for i, s in enumerate(seeds):
+                result, ms = _run_seed(s, on_step)
+                results.append(result)
+                timings += ms
+                if progress:
+                    progress(i + 1)
+        finally:
+            _WORKER["env"].close()
+    else:
+        import multiprocessing as mp
+
+        with mp.get_context("spawn").Pool(workers, _init_worker, (world, controller, setup, 1)) as pool:
+            for i, (result, ms) in enumerate(pool.imap(_run_seed, seeds)):
+                results.append(result)
+                timings += ms
+                if progress:
+                    progress(i + 1)
+    ms = np.array(timings)
+    hz = setup.task.control_hz
+    return results, {"decision_ms_p50": float(np.median(ms)), "decision_ms_p99": float(np.percentile(ms, 99)),
+                     "cpu_percent_at_control_rate": float(np.median(ms) * hz / 10.0)}
+
+
+_WORKER: dict[str, Any] = {}  # the env and controller of this (worker) process
+
+
+def _init_worker(world: str, controller: Controller, setup: EvalSetup, threads: int | None) -> None:
+    if threads is not None:
+        import torch
+
+        torch.set_num_threads(threads)
+    _WORKER["env"] = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False,
+                                 observation=setup.observation)
+    _WORKER["controller"] = controller
+
+
+def _run_seed(seed: int, on_step: Callable | None = None) -> tuple[EpisodeResult, list[float]]:
+    """One episode in this process's env; the controller's decision times in ms."""
+    controller, timings = _WORKER["controller"], []
     act = controller.act
 
     def timed(obs, env_):
         t = time.perf_counter()
         out = act(obs, env_)
-        timings.append(time.perf_counter() - t)
+        timings.append((time.perf_counter() - t) * 1e3)
         return out
 
     controller.act = timed  # type: ignore[method-assign]
-    results = []
     try:
-        for i in range(episodes):
-            results.append(run_episode(env, controller, seed + i, on_step))
-            if progress:
-                progress(i + 1)
+        return run_episode(_WORKER["env"], controller, seed, on_step), timings
     finally:
         controller.act = act  # type: ignore[method-assign]
-        env.close()
-    ms = np.array(timings) * 1e3
-    hz = setup.task.control_hz
-    return results, {"decision_ms_p50": float(np.median(ms)), "decision_ms_p99": float(np.percentile(ms, 99)),
-                     "cpu_percent_at_control_rate": float(np.median(ms) * hz / 10.0)}
 
 
 def results_json(results: list[EpisodeResult]) -> list[dict[str, Any]]:

@@ -68,6 +68,77 @@ def draw_map(ax, world) -> None:
     ax.set_ylabel("y (m)")
 
 
+def trajectories_png(world_name: str, results, out: Path, title: str, grid: int = 12) -> None:
+    """Trajectories over the map; for a procedural split, the first `grid` episodes, each on its own world."""
+    import pybullet as pb
+
+    from .worldgen import generate, split_of
+    from .worlds import World, load_world_spec
+    from .config import GeneratorConfig
+
+    split = split_of(world_name)
+    client = pb.connect(pb.DIRECT)
+    try:
+        if split is None:
+            return trajectories(World(load_world_spec(world_name), client), results, out, title)
+        shown = results[:grid]
+        cols = 4
+        fig, axes = plt.subplots(-(-len(shown) // cols), cols, figsize=(16, 3.6 * -(-len(shown) // cols)), dpi=90,
+                                 squeeze=False)
+        for ax, r in zip(axes.flat, shown):
+            draw_map(ax, World(generate(GeneratorConfig(), split, r.seed), client))
+            xy = np.array(r.trajectory)
+            ax.plot(xy[:, 0], xy[:, 1], color=OUTCOME_COLOURS[r.outcome], lw=1.2)
+            ax.plot(xy[0, 0], xy[0, 1], "o", color="tab:blue", ms=3)
+            ax.set_title(f"world {r.seed}: {r.outcome}" + (f" ({r.hit_class})" if r.hit_class else ""), fontsize=9)
+            pb.resetSimulation(physicsClientId=client)
+        for ax in list(axes.flat)[len(shown):]:
+            ax.axis("off")
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(out)
+        plt.close(fig)
+    finally:
+        pb.disconnect(client)
+
+
+def worlds_png(names: list[str], out: Path, indices: list[int] | None = None) -> None:
+    """A picture of worlds from above: hand-written by name, or procedural:<split> worlds at `indices`."""
+    import pybullet as pb
+
+    from .config import GeneratorConfig
+    from .worldgen import generate, split_of
+    from .worlds import World, load_world_spec
+
+    specs = []
+    for name in names:
+        split = split_of(name)
+        specs += [generate(GeneratorConfig(), split, i) for i in (indices or [0])] if split else [load_world_spec(name)]
+    cols = min(4, len(specs))
+    rows = -(-len(specs) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.6 * rows), dpi=90, squeeze=False)
+    client = pb.connect(pb.DIRECT)
+    try:
+        for ax, spec in zip(axes.flat, specs):
+            world = World(spec, client)
+            draw_map(ax, world)
+            for r, row in enumerate(world.rows):  # spawn cells, and dark / reflective wall cells
+                for c, ch in enumerate(row):
+                    colour = {"S": "tab:blue", "D": "black", "R": "tab:cyan"}.get(ch)
+                    if colour:
+                        ax.add_patch(plt.Rectangle((c * spec.cell_m, world.cell_y(r) - spec.cell_m / 2), spec.cell_m,
+                                                   spec.cell_m, color=colour, alpha=0.15 if ch == "S" else 0.9, lw=0))
+            ax.set_title(f"{spec.name}\n{spec.description}", fontsize=8)
+            pb.resetSimulation(physicsClientId=client)
+    finally:
+        pb.disconnect(client)
+    for ax in list(axes.flat)[len(specs):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
 def trajectories(world, results, out: Path, title: str) -> None:
     """Every episode's path, coloured by outcome, over the map (obstacles at the file's positions)."""
     world.place_obstacles(None)

@@ -1,0 +1,74 @@
+"""The privileged range sensor and the ranges observation of the teacher."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from depthnav.config import CameraConfig, ObservationConfig
+from depthnav.env import DepthNavEnv
+from depthnav.ranges import RangeSensor
+from depthnav.robot import Pose
+from depthnav.worlds import MAP_RES_M
+
+from conftest import write_world
+
+
+def test_ranges_to_a_wall_ahead_follow_the_ray_angle():
+    occ = np.zeros((100, 100), np.uint8)
+    occ[:, 60:] = 1  # a wall at x = 3.0 m
+    sensor = RangeSensor(ObservationConfig(rays=5, fov_deg=80), CameraConfig(mount_forward_m=0.0))
+    ranges = sensor.read(occ, Pose(1.0, 2.5, 0.0))
+    expected = 2.0 / np.cos(np.radians([40, 20, 0, -20, -40]))
+    assert np.allclose(ranges, expected, atol=0.03)
+    assert np.allclose(sensor.planar(ranges), 2.0, atol=0.03)
+
+
+def test_ranges_are_capped_and_ray_zero_is_on_the_left():
+    occ = np.zeros((200, 200), np.uint8)
+    occ[150:, :] = 1  # a wall north (y >= 7.5 m), nothing else near
+    sensor = RangeSensor(ObservationConfig(rays=3, fov_deg=90, max_range_m=4.0), CameraConfig(mount_forward_m=0.0))
+    left, ahead, right = sensor.read(occ, Pose(5.0, 5.0, 0.0))  # facing east: the wall is on the left
+    assert ahead == pytest.approx(4.0) and right == pytest.approx(4.0)
+    assert left == pytest.approx(2.5 / math.sin(math.radians(45)), abs=0.03)
+
+
+def test_ranges_env_passes_check_env_and_never_renders(tmp_path, monkeypatch):
+    env = DepthNavEnv("corridor", observation=ObservationConfig(kind="ranges"))
+    monkeypatch.setattr(env.camera, "render", lambda pose: pytest.fail("a ranges env rendered a frame"))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (35,) and np.all(obs[:33] <= 1.0)
+    obs, *_ = env.step(np.array([0.11, -0.5], np.float32))
+    assert obs[33:] == pytest.approx([0.5, -1.0], abs=1e-5)  # the previous action, scaled
+    env.close()
+
+
+def test_ranges_depth_rule_fires_in_front_of_a_wall(tmp_path):
+    world = write_world(tmp_path / "room.yaml")
+    env = DepthNavEnv(str(world), observation=ObservationConfig(kind="ranges"))
+    env.reset(seed=0, options={"pose": (2.5, 1.0, 0.0)})  # facing the east wall at x = 2.75 m
+    collided = None
+    for _ in range(40):
+        _, reward, terminated, _, info = env.step(np.array([0.22, 0.0], np.float32))
+        if terminated:
+            collided = info["collision"]
+            break
+    assert collided == "depth" and reward == -100
+    camera_x = env.robot.pose.x + env.camera_config.mount_forward_m
+    assert 2.75 - camera_x <= 0.22  # it fired at the rule's 0.2 m, not at contact
+    env.close()
+
+
+def test_depth_env_offers_the_teachers_observation():
+    env = DepthNavEnv("maze")
+    env.reset(seed=1)
+    priv = env.privileged_obs()
+    assert priv.shape == (35,) and env.observation_space.shape == (1, 27, 64)
+    env.close()
