@@ -11,7 +11,7 @@ import math
 
 import cv2
 import numpy as np
-import pybullet as p
+from .quiet_pybullet import p
 
 from .config import ArtefactConfig, CameraConfig
 from .robot import Pose
@@ -57,6 +57,8 @@ class DepthCamera:
         zbuf = np.asarray(zbuf, np.float32).reshape(self.height, self.width)
         near, far = cfg.near_clip_m, cfg.far_clip_m
         depth = (far * near / (far - (far - near) * zbuf)).astype(np.float32)  # linearized z-buffer
+        # a z-buffer value outside [0, 1] (NaN, or a division by ~zero) is untrustworthy: a hole, as on the real sensor
+        depth[~(np.isfinite(depth) & (depth >= 0) & (depth <= far * 1.001))] = 0.0
         mask = np.asarray(seg, np.int32).reshape(self.height, self.width) if want_mask else None
         return depth, mask
 

@@ -21,7 +21,7 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-import pybullet as p
+from .quiet_pybullet import p
 
 from .camera import DepthCamera, apply_artefacts, render_size
 from .config import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
@@ -124,6 +124,8 @@ class DepthNavEnv(gym.Env):
         return obs, self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        if not np.all(np.isfinite(np.asarray(action, np.float64))):
+            raise ValueError(f"action must be finite (v, w), got {list(np.asarray(action).ravel())}")
         v = float(np.clip(action[0], 0.0, self.task.v_max))
         w = float(np.clip(action[1], -self.task.w_max, self.task.w_max))
         self.last_action = np.array([v, w], np.float32)
@@ -231,13 +233,3 @@ def _unstringify(value: Any) -> Any:
     if isinstance(value, str) and value.startswith("int:"):
         return int(value[4:])
     return value
-
-
-WORLD_IDS = {"maze": "depthnav/Maze-v0", "corridor": "depthnav/Corridor-v0", "unseen": "depthnav/Unseen-v0"}
-
-
-def register_envs() -> None:
-    """Register one Gymnasium id per shipped world (idempotent)."""
-    for world, env_id in WORLD_IDS.items():
-        if env_id not in gym.registry:
-            gym.register(env_id, entry_point="depthnav.env:DepthNavEnv", kwargs={"world": world})

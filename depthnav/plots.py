@@ -70,7 +70,7 @@ def draw_map(ax, world) -> None:
 
 def trajectories_png(world_name: str, results, out: Path, title: str, grid: int = 12) -> None:
     """Trajectories over the map; for a procedural split, the first `grid` episodes, each on its own world."""
-    import pybullet as pb
+    from .quiet_pybullet import p as pb
 
     from .worldgen import generate, split_of
     from .worlds import World, load_world_spec
@@ -104,7 +104,7 @@ def trajectories_png(world_name: str, results, out: Path, title: str, grid: int 
 
 def worlds_png(names: list[str], out: Path, indices: list[int] | None = None) -> None:
     """A picture of worlds from above: hand-written by name, or procedural:<split> worlds at `indices`."""
-    import pybullet as pb
+    from .quiet_pybullet import p as pb
 
     from .config import GeneratorConfig
     from .worldgen import generate, split_of

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import pybullet as p
+from .quiet_pybullet import p
 
 LENGTH_M = 0.138  # Burger footprint: 138 mm long (x), 178 mm wide (y), 192 mm tall
 WIDTH_M = 0.178

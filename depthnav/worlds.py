@@ -16,7 +16,7 @@ from typing import Literal
 
 import cv2
 import numpy as np
-import pybullet as p
+from .quiet_pybullet import p
 
 from .errors import ConfigError
 from .strictyaml import build, check, load_yaml

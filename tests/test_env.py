@@ -11,7 +11,8 @@ import pybullet as p
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from depthnav.env import DepthNavEnv, register_envs
+import depthnav  # noqa: F401  (registers the ids)
+from depthnav.env import DepthNavEnv
 from depthnav.robot import MASS_KG
 
 from conftest import write_world
@@ -19,7 +20,6 @@ from conftest import write_world
 
 @pytest.mark.parametrize("env_id", ["depthnav/Maze-v0", "depthnav/Corridor-v0", "depthnav/Unseen-v0"])
 def test_every_world_passes_check_env_without_warnings(env_id):
-    register_envs()
     env = gym.make(env_id).unwrapped
     with warnings.catch_warnings():
         warnings.simplefilter("error")

@@ -1,0 +1,73 @@
+"""Defects of issue 8, each with a test that failed before its fix."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from depthnav.env import DepthNavEnv
+
+
+def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, *args], capture_output=True, text=True, timeout=300, cwd=cwd)
+
+
+def test_no_pybullet_banner_on_stdout_or_stderr(tmp_path):
+    out = run("-m", "depthnav.cli", "world", "show", "maze", "--png", str(tmp_path / "m.png"))
+    assert out.returncode == 0, out.stderr
+    assert "pybullet build time" not in out.stdout + out.stderr
+    assert out.stdout.splitlines()[0].startswith("wrote ")
+
+
+@pytest.mark.parametrize("content", [b"\x80\x81\xfe binary \x00\xff", "stages: [{name: caf\xe9}]".encode("latin-1")])
+def test_a_file_that_is_not_utf8_is_one_line_and_exit_2(tmp_path, content):
+    bad = tmp_path / "bad.yaml"
+    bad.write_bytes(content)
+    out = run("-m", "depthnav.cli", "train", str(bad), "--run-dir", str(tmp_path / "run"))
+    assert out.returncode == 2
+    assert out.stderr.strip().count("\n") == 0 and "not a UTF-8 text file" in out.stderr and str(bad) in out.stderr
+    assert not (tmp_path / "run").exists()
+
+
+def test_import_depthnav_registers_the_gymnasium_ids(tmp_path):
+    code = ("import depthnav, gymnasium as gym\n"
+            "for i in ('depthnav/Maze-v0', 'depthnav/Procedural-v0'):\n"
+            "    env = gym.make(i); env.reset(seed=0); env.close()\n"
+            "print('ok')")
+    out = run("-c", code, cwd=tmp_path)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr
+
+
+def test_a_non_finite_action_is_rejected_by_name():
+    env = DepthNavEnv("maze")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="action must be finite"):
+        env.step(np.array([np.nan, 0.0], np.float32))
+    env.close()
+
+
+def test_a_corrupt_z_buffer_becomes_holes_not_an_exception(monkeypatch):
+    import depthnav.camera as camera
+
+    env = DepthNavEnv("maze")
+    env.reset(seed=0)
+    real = camera.p.getCameraImage
+    far, near = env.camera_config.far_clip_m, env.camera_config.near_clip_m
+
+    def corrupt(*args, **kwargs):
+        w, h, rgb, zbuf, seg = real(*args, **kwargs)
+        zbuf = np.asarray(zbuf, np.float32).reshape(h, w).copy()
+        zbuf[:4, :4] = far / (far - near)  # linearizes to a division by zero: inf
+        zbuf[4, :4] = np.nan
+        return w, h, rgb, zbuf.ravel(), seg
+
+    monkeypatch.setattr(camera.p, "getCameraImage", corrupt)
+    depth, _ = env.camera.render(env.robot.pose)
+    assert np.isfinite(depth).all() and (depth[:5, :4] == 0).all()
+    obs, *_ = env.step(np.array([0.1, 0.0], np.float32))  # the pipeline inpaints the holes
+    assert np.isfinite(obs).all()
+    env.close()
