@@ -20,7 +20,9 @@ from .env import DepthNavEnv
 from .errors import CheckpointError
 from .worlds import OBSTACLE_CLASSES, WALL
 
-PAPER_CHECKPOINT = Path(__file__).resolve().parent.parent / "checkpoints" / "paper.pt"
+CHECKPOINTS = Path(__file__).resolve().parent.parent / "checkpoints"
+STUDENT_CHECKPOINT = CHECKPOINTS / "student.pt"  # the navigating policy (teacher -> DAgger student)
+PAPER_CHECKPOINT = CHECKPOINTS / "paper.pt"  # the paper's method (pure PPO from pixels), kept for comparison
 SPIN_FRACTION = 0.5  # an episode "spins" when most of its steps turn in place
 
 
@@ -77,9 +79,10 @@ def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, flo
 
 
 def default_checkpoint(runs_dir: Path = Path("runs")) -> Path:
-    """checkpoints/paper.pt when it exists, else the newest run's best.pt."""
-    if PAPER_CHECKPOINT.is_file():
-        return PAPER_CHECKPOINT
+    """checkpoints/student.pt, else checkpoints/paper.pt, else the newest run's best.pt."""
+    for shipped in (STUDENT_CHECKPOINT, PAPER_CHECKPOINT):
+        if shipped.is_file():
+            return shipped
     candidates = sorted(runs_dir.glob("*/checkpoints/best.pt"), key=lambda q: q.stat().st_mtime)
     if not candidates:
         raise CheckpointError(f"no checkpoint: neither {PAPER_CHECKPOINT} nor any {runs_dir}/*/checkpoints/best.pt "

@@ -27,7 +27,7 @@ from .checkpoint import load_policy, sha256
 from .config import RunConfig
 from .deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
 from .env import DepthNavEnv, pipeline_params
-from .errors import RunDirError
+from .errors import CheckpointError, RunDirError
 from .policy import ActorCritic, DeterministicActor
 
 PARITY_TOLERANCE = 1e-5
@@ -116,6 +116,9 @@ def export(checkpoint: Path, out: Path, fmt: str = "onnx", force: bool = False, 
            world: str = "corridor", frames: int = 32, seed: int = 0) -> dict[str, Any]:
     """Write the export folder; returns the contract. Parity above tolerance is a runtime failure."""
     policy, config, _ = load_policy(checkpoint)
+    if config.observation.kind != "depth":
+        raise CheckpointError(f"{checkpoint}: a {config.observation.kind} teacher sees the ground-truth map, "
+                              "not the camera; export a depth policy (e.g. the distilled checkpoints/student.pt)")
     prepare_folder(out, force)
     actor = DeterministicActor(policy).eval()
     shape = policy.input_shape

@@ -102,6 +102,7 @@ def test_eval_bad_input(tmp_path, monkeypatch):
     result = runner.invoke(app, ["eval", "--checkpoint", str(tmp_path / "none.pt")])
     assert result.exit_code == 2 and "no such checkpoint" in result.output
     monkeypatch.setattr(ev, "PAPER_CHECKPOINT", tmp_path / "paper.pt")
+    monkeypatch.setattr(ev, "STUDENT_CHECKPOINT", tmp_path / "student.pt")
     monkeypatch.chdir(tmp_path)
     result = runner.invoke(app, ["eval"])
     assert result.exit_code == 2 and "no checkpoint" in result.output

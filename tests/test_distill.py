@@ -1,0 +1,84 @@
+"""DAgger distillation: a real (tiny) run end to end, the regression itself, and refusals."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import numpy as np
+import torch
+from typer.testing import CliRunner
+
+from depthnav import checkpoint as ckpt
+from depthnav.checkpoint import load_policy
+from depthnav.cli import app
+from depthnav.config import NetworkConfig, ObservationConfig, RunConfig, StageConfig
+from depthnav.distill import DistillConfig, _fit, normalized
+from depthnav.policy import ActorCritic
+
+runner = CliRunner()
+
+
+def save_policy(path: Path, kind: str) -> Path:
+    config = RunConfig(stages=(StageConfig(name="s", world="maze", max_steps=1),), observation=ObservationConfig(kind=kind),
+                       network=NetworkConfig(fc1=32, fc2=32))
+    shape = (35,) if kind == "ranges" else (1, 27, 64)
+    torch.manual_seed(0)
+    policy = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
+    ckpt.save(path, ckpt.policy_payload(policy, config))
+    return path
+
+
+def test_fit_pulls_the_student_onto_the_teachers_actions():
+    config = DistillConfig(teacher="t.pt", epochs=30, lr=3e-3, network=NetworkConfig(fc1=32, fc2=32))
+    torch.manual_seed(1)
+    student = ActorCritic(config.network, (1, 27, 64), config.task.v_max, config.task.w_max)
+    rng = np.random.default_rng(0)
+    side = rng.integers(2, size=256)  # an obstacle on the left or the right half: the teacher turns away
+    obs = rng.normal(0, 0.1, (256, 1, 27, 64))
+    obs[side == 0, :, :, :32] -= 0.8
+    obs[side == 1, :, :, 32:] -= 0.8
+    obs = obs.astype(np.float16)
+    actions = np.stack([np.full(256, 0.2), np.where(side == 0, -0.4, 0.4)], 1).astype(np.float32)
+
+    def error() -> float:
+        with torch.no_grad():
+            pred = student.squash(student.distribution(torch.from_numpy(obs.astype(np.float32))).mean)
+        return float((normalized(pred, config.task) - normalized(torch.from_numpy(actions), config.task)).pow(2).mean())
+
+    before = error()
+    _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
+    assert error() < 0.3 * before
+
+
+def test_distill_end_to_end_writes_a_depth_student(tmp_path):
+    teacher = save_policy(tmp_path / "teacher.pt", "ranges")
+    cfg = tmp_path / "student.yaml"
+    cfg.write_text(f"teacher: {teacher}\nworlds: [maze, procedural:train]\nrounds: 2\nframes_per_round: 120\n"
+                   "epochs: 1\nvalidation_episodes: 2\nvalidation_time_s: 2\nnetwork: {fc1: 32, fc2: 32}\n")
+    result = runner.invoke(app, ["distill", str(cfg), "--run-dir", str(tmp_path / "run")])
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader(open(tmp_path / "run" / "metrics.csv")))
+    assert [int(r["frames"]) for r in rows] == [120, 240]  # aggregated over rounds
+    assert float(rows[0]["beta"]) == 1.0 and float(rows[1]["beta"]) == 0.5
+    policy, config, data = load_policy(tmp_path / "run" / "student.pt")
+    assert config.observation.kind == "depth" and policy.input_shape == (1, 27, 64)
+    assert (tmp_path / "run" / "distill_curve.png").read_bytes()[:4] == b"\x89PNG"
+    # the student is an ordinary policy: export refuses the teacher, takes the student
+    result = runner.invoke(app, ["export", "--checkpoint", str(teacher), "--out", str(tmp_path / "exp")])
+    assert result.exit_code == 2 and "teacher sees the ground-truth map" in result.output
+
+
+def test_distill_refuses_a_depth_teacher_and_bad_files(tmp_path):
+    depth = save_policy(tmp_path / "depth.pt", "depth")
+    cfg = tmp_path / "s.yaml"
+    cfg.write_text(f"teacher: {depth}\nrounds: 1\n")
+    result = runner.invoke(app, ["distill", str(cfg), "--run-dir", str(tmp_path / "run")])
+    assert result.exit_code == 2 and "not a ranges teacher" in result.output
+    assert not (tmp_path / "run").exists()
+    cfg.write_text(f"teacher: {depth}\nworlds: [atlantis]\n")
+    result = runner.invoke(app, ["distill", str(cfg)])
+    assert result.exit_code == 2 and "worlds[0]" in result.output and "atlantis" in result.output
+    cfg.write_text(f"teacher: {depth}\nrounds: 0\n")
+    result = runner.invoke(app, ["distill", str(cfg)])
+    assert result.exit_code == 2 and "rounds" in result.output
