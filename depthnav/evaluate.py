@@ -191,7 +191,7 @@ def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int
     results: list[EpisodeResult] = []
     timings: list[float] = []
     if workers <= 1 or on_step is not None:
-        _init_worker(world, controller, setup, threads=None)
+        _init_worker(world, controller, setup)
         try:
             for i, s in enumerate(seeds):
                 result, ms = _run_seed(s, on_step)
@@ -204,7 +204,7 @@ def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int
     else:
         import multiprocessing as mp
 
-        with mp.get_context("spawn").Pool(workers, _init_worker, (world, controller, setup, 1)) as pool:
+        with mp.get_context("spawn").Pool(workers, _init_worker, (world, controller, setup)) as pool:
             for i, (result, ms) in enumerate(pool.imap(_run_seed, seeds)):
                 results.append(result)
                 timings += ms
@@ -219,11 +219,12 @@ def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int
 _WORKER: dict[str, Any] = {}  # the env and controller of this (worker) process
 
 
-def _init_worker(world: str, controller: Controller, setup: EvalSetup, threads: int | None) -> None:
-    if threads is not None:
-        import torch
+def _init_worker(world: str, controller: Controller, setup: EvalSetup) -> None:
+    import torch
 
-        torch.set_num_threads(threads)
+    # batch-1 decisions gain nothing from threads, and OpenMP threads spinning beside a busy core
+    # (a training run, the other eval worker) made a 0.1 ms MLP call take 6 ms
+    torch.set_num_threads(1)
     _WORKER["env"] = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False,
                                  observation=setup.observation)
     _WORKER["controller"] = controller
