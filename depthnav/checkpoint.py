@@ -91,7 +91,11 @@ def load(path: Path) -> dict[str, Any]:
 
 def config_of(data: dict[str, Any], path: Path) -> RunConfig:
     try:
-        return build(RunConfig, data["config"], f"{path} (stored config)")
+        stored = data["config"]
+        ppo = stored.get("ppo", {}) if isinstance(stored, dict) else {}
+        if "envs" in ppo:  # files written before ppo.envs was renamed ppo.workers
+            stored = {**stored, "ppo": {**{k: v for k, v in ppo.items() if k != "envs"}, "workers": ppo["envs"]}}
+        return build(RunConfig, stored, f"{path} (stored config)")
     except (ConfigError, KeyError) as exc:
         raise CheckpointError(f"{path}: stored config is invalid: {exc}") from None
 

@@ -14,7 +14,7 @@ from typing import Annotated, Callable, Optional
 import typer
 from rich.console import Console
 
-from .errors import DepthnavError, TrainingDiverged
+from .errors import DepthnavError, TrainingDiverged, WorkerFailed
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Depth-only robot navigation learned by PPO: train, resume, eval, ssim-check, bench, export.")
@@ -32,7 +32,7 @@ def cli_errors(fn: Callable) -> Callable:
         except DepthnavError as exc:
             err.print(f"error: {exc}", markup=False, highlight=False)
             raise typer.Exit(2) from None
-        except TrainingDiverged as exc:
+        except (TrainingDiverged, WorkerFailed) as exc:
             err.print(f"training stopped: {exc}; the last good checkpoint is kept", markup=False, highlight=False)
             raise typer.Exit(1) from None
         except KeyboardInterrupt:  # outside a training loop (which says more): nothing half-written to keep
@@ -90,7 +90,7 @@ def train(
     curriculum: Annotated[Path, typer.Argument(help="curriculum YAML (e.g. curricula/paper.yaml)")],
     run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="run directory (default runs/<curriculum>-seed<N>)")] = None,
     seed: Annotated[Optional[int], typer.Option(help="run seed (overrides the file's)")] = None,
-    envs: Annotated[Optional[int], typer.Option(help="worker processes (default: the file's, else one per core)")] = None,
+    workers: Annotated[Optional[int], typer.Option(help="worker processes (default: the file's, else one per core)")] = None,
     max_steps: Annotated[Optional[int], typer.Option("--max-steps", help="stop the whole run after this many env steps")] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a config key: KEY.PATH=VALUE")] = None,
     force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
@@ -100,7 +100,7 @@ def train(
     from .config import load_run_config
     from . import train as training
 
-    overrides = list(set_ or []) + ([f"ppo.envs={envs}"] if envs is not None else [])
+    overrides = list(set_ or []) + ([f"ppo.workers={workers}"] if workers is not None else [])
     config = load_run_config(curriculum, overrides, seed)
     if max_steps is not None and max_steps < 1:
         raise typer.BadParameter("must be >= 1", param_hint="--max-steps")

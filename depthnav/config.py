@@ -150,7 +150,7 @@ class PPOConfig:
     max_grad_norm: float = 0.4
     entropy_coef: float = 0.0
     adam_eps: float = 1e-5
-    envs: int = 0  # worker processes; 0 = one per CPU core
+    workers: int = 0  # worker processes; 0 = one per CPU core (resolved and saved when a run starts)
     envs_per_worker: int = 4  # more envs per step batch the policy's inference (a batch of 8 costs what 2 do)
     threads: int = 2  # torch threads for the update (fixed, since exact resume needs the same count)
 
@@ -165,7 +165,7 @@ class PPOConfig:
         check(self.value_lr > 0, "value_lr", f"must be > 0, got {self.value_lr}")
         check(self.max_grad_norm > 0, "max_grad_norm", f"must be > 0, got {self.max_grad_norm}")
         check(self.entropy_coef >= 0, "entropy_coef", f"must be >= 0, got {self.entropy_coef}")
-        check(self.envs >= 0, "envs", f"must be >= 0, got {self.envs}")
+        check(self.workers >= 0, "workers", f"must be >= 0, got {self.workers}")
         check(self.envs_per_worker >= 1, "envs_per_worker", f"must be >= 1, got {self.envs_per_worker}")
         check(self.threads >= 1, "threads", f"must be >= 1, got {self.threads}")
 

@@ -21,5 +21,9 @@ class RunDirError(DepthnavError):
     """A run or export directory is in a state that refuses the command (exists, empty, foreign)."""
 
 
+class WorkerFailed(Exception):
+    """An env in a worker process raised: the run stops, keeps its last checkpoint (exit code 1)."""
+
+
 class TrainingDiverged(Exception):
     """A NaN/inf loss: the run stops and keeps its last good checkpoint (exit code 1)."""

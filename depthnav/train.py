@@ -59,7 +59,12 @@ class Progress:
 
 
 def num_workers(config: RunConfig) -> int:
-    return config.ppo.envs or os.cpu_count() or 1
+    return config.ppo.workers or os.cpu_count() or 1
+
+
+def resolved(config: RunConfig) -> RunConfig:
+    """The config with `workers: 0` (one per core) made explicit, so a run resumes with the same envs anywhere."""
+    return replace(config, ppo=replace(config.ppo, workers=num_workers(config)))
 
 
 def stage_seeds(config: RunConfig, stage: int, n: int) -> list[int]:
@@ -288,6 +293,7 @@ def start(config: RunConfig, run_dir: Path, max_steps: int | None, force: bool, 
 
         shutil.rmtree(run_dir)
     run_dir.mkdir(parents=True)
+    config = resolved(config)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
     seed_everything(config.seed)
     trainer = Trainer(config, run_dir, Progress(max_steps=max_steps), report)
@@ -323,6 +329,10 @@ def resume(run_dir: Path, report: Callable[[dict], None]) -> Trainer:
         with open(metrics, "r+b") as f:
             f.truncate(progress.metrics_bytes)
     trainer = Trainer(config, run_dir, progress, report)
+    if data["envs"] is not None and len(data["envs"]) != trainer.n_envs:
+        raise CheckpointError(f"{path}: the run was checkpointed with {len(data['envs'])} envs, this config makes "
+                              f"{trainer.n_envs} (workers {trainer.workers} x {config.ppo.envs_per_worker}); "
+                              "exact resume needs the same count")
     policy, _ = ckpt.policy_from(data, path)
     trainer.policy.load_state_dict(policy.state_dict())
     trainer.optimizer.load_state_dict(data["optimizer"])

@@ -15,6 +15,7 @@ from typing import Any
 
 import numpy as np
 
+from .errors import WorkerFailed
 from .config import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
 
 
@@ -84,10 +85,18 @@ class _Slot:
 
 def _worker(conn: Any, specs: list[EnvSpec]) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the trainer's to handle
-    slots = [_Slot(spec) for spec in specs]
+    slots: list[_Slot] = []
     try:
+        try:
+            for spec in specs:
+                slots.append(_Slot(spec))
+        except Exception as exc:  # e.g. a bad world: say so to every command instead of dying unheard
+            failure = _Failure(len(slots), f"building the env: {type(exc).__name__}: {exc}".splitlines()[0])
+            while conn.recv()[0] != "close":
+                conn.send(failure)
+            return
         _serve(conn, slots)
-    except (BrokenPipeError, ConnectionResetError):
+    except (BrokenPipeError, ConnectionResetError, EOFError):
         pass  # the trainer went away (Ctrl-C or kill): nothing left to answer
     finally:
         for slot in slots:
@@ -96,24 +105,57 @@ def _worker(conn: Any, specs: list[EnvSpec]) -> None:
 
 
 def _serve(conn: Any, slots: list[_Slot]) -> None:
-    """Answer the trainer's commands until it closes the pipe or says close."""
+    """Answer the trainer's commands until it closes the pipe or says close; an exception is sent back, never hangs."""
     while True:
         try:
             cmd, arg = conn.recv()
         except EOFError:
             break
-        if cmd == "reset":
-            conn.send([slot.reset(seed) for slot, seed in zip(slots, arg)])
-        elif cmd == "step":
-            conn.send([slot.step(action) for slot, action in zip(slots, arg)])
-        elif cmd == "get_state":
-            conn.send([slot.get_state() for slot in slots])
-        elif cmd == "set_state":
-            for slot, state in zip(slots, arg):
-                slot.set_state(state)
-            conn.send(True)
-        elif cmd == "close":
-            break
+        try:
+            if not _answer(conn, slots, cmd, arg):
+                break
+        except (BrokenPipeError, ConnectionResetError):
+            raise
+        except Exception as exc:  # the parent raises it with the env's index
+            index = getattr(exc, "slot", None)
+            conn.send(_Failure(index, f"{type(exc).__name__}: {exc}".splitlines()[0]))
+
+
+@dataclass
+class _Failure:
+    """What a worker sends instead of an answer when one of its envs raised."""
+
+    slot: int | None
+    message: str
+
+
+def _each(slots: list[_Slot], fn, args) -> list:
+    out = []
+    for i, (slot, arg) in enumerate(zip(slots, args)):
+        try:
+            out.append(fn(slot, arg))
+        except Exception as exc:
+            exc.slot = i  # type: ignore[attr-defined]
+            raise
+    return out
+
+
+def _answer(conn: Any, slots: list[_Slot], cmd: str, arg: Any) -> bool:
+    """Run one command; False when the worker should stop."""
+    if cmd == "reset":
+        conn.send(_each(slots, lambda s, seed: s.reset(seed), arg))
+    elif cmd == "step":
+        conn.send(_each(slots, lambda s, action: s.step(action), arg))
+    elif cmd == "get_state":
+        conn.send(_each(slots, lambda s, _: s.get_state(), [None] * len(slots)))
+    elif cmd == "set_state":
+        _each(slots, lambda s, state: s.set_state(state), arg)
+        conn.send(True)
+    elif cmd == "close":
+        return False
+    else:
+        raise ValueError(f"unknown worker command '{cmd}'")
+    return True
 
 
 class VecEnv:
@@ -140,7 +182,32 @@ class VecEnv:
         k = self.per_worker
         for w, conn in enumerate(self.conns):
             conn.send((cmd, None if args is None else args[w * k : (w + 1) * k]))
-        return [item for conn in self.conns for item in conn.recv()]
+        answers = self._gather()
+        return [item for answer in answers for item in answer]
+
+    def _gather(self) -> list:
+        """Every worker's answer (all read, so none is left in a pipe); then the first failure, if any, is raised."""
+        answers, failure = [], None
+        for w in range(len(self.conns)):
+            try:
+                answers.append(self._recv(w))
+            except WorkerFailed as exc:
+                failure = failure or exc
+        if failure is not None:
+            raise failure
+        return answers
+
+    def _recv(self, w: int) -> Any:
+        """Worker w's answer; its failure (or death) becomes a WorkerFailed naming the env."""
+        try:
+            answer = self.conns[w].recv()
+        except (EOFError, ConnectionResetError):
+            raise WorkerFailed(f"worker {w} (envs {w * self.per_worker}-{(w + 1) * self.per_worker - 1}) died "
+                               f"(exit code {self.procs[w].exitcode})") from None
+        if isinstance(answer, _Failure):
+            env = "" if answer.slot is None else f"env {w * self.per_worker + answer.slot} "
+            raise WorkerFailed(f"{env}in worker {w} failed: {answer.message}")
+        return answer
 
     def reset(self, seeds: list[int]) -> np.ndarray:
         return np.stack(self._call("reset", seeds))
@@ -155,8 +222,7 @@ class VecEnv:
         k = self.per_worker
         for w, conn in enumerate(self.conns):
             conn.send(("set_state", states[w * k : (w + 1) * k]))
-        for conn in self.conns:
-            conn.recv()
+        self._gather()
 
     def close(self) -> None:
         for conn in self.conns:

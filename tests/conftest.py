@@ -28,7 +28,7 @@ def write_world(path: Path, grid: str = ROOM, obstacles: str = "[]", name: str =
 
 TINY_CURRICULUM = """
 seed: 3
-ppo: {rollout_steps: 64, minibatch_size: 32, epochs: 2, envs: 2, envs_per_worker: 2, policy_lr: 3.0e-4}
+ppo: {rollout_steps: 64, minibatch_size: 32, epochs: 2, workers: 2, envs_per_worker: 2, policy_lr: 3.0e-4}
 task: {max_episode_steps: 10}
 stages:
   - {name: first, world: maze, max_steps: 192}

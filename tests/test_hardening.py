@@ -71,3 +71,35 @@ def test_a_corrupt_z_buffer_becomes_holes_not_an_exception(monkeypatch):
     obs, *_ = env.step(np.array([0.1, 0.0], np.float32))  # the pipeline inpaints the holes
     assert np.isfinite(obs).all()
     env.close()
+
+
+def test_a_worker_exception_reaches_the_parent_naming_the_env(monkeypatch):
+    from depthnav.config import CameraConfig, PreprocessConfig, TaskConfig
+    from depthnav.errors import WorkerFailed
+    from depthnav.vecenv import EnvSpec, VecEnv
+
+    vec = VecEnv(EnvSpec("maze", CameraConfig(), PreprocessConfig(), TaskConfig()), workers=2, per_worker=2)
+    try:
+        vec.reset([0, 1, 2, 3])
+        actions = np.full((4, 2), 0.1, np.float32)
+        actions[3, 0] = np.nan  # env 3 (worker 1, slot 1) raises inside the worker
+        with pytest.raises(WorkerFailed, match=r"env 3 in worker 1 failed: ValueError: action must be finite"):
+            vec.step(actions)
+        with pytest.raises(WorkerFailed, match="unknown worker command 'dance'"):
+            vec._call("dance")
+        assert len(vec.step(np.full((4, 2), 0.1, np.float32))) == 4  # the workers still serve
+    finally:
+        vec.close()
+
+
+def test_a_worker_that_cannot_build_its_env_says_why(tmp_path):
+    from depthnav.config import CameraConfig, PreprocessConfig, TaskConfig
+    from depthnav.errors import WorkerFailed
+    from depthnav.vecenv import EnvSpec, VecEnv
+
+    vec = VecEnv(EnvSpec(str(tmp_path / "gone.yaml"), CameraConfig(), PreprocessConfig(), TaskConfig()), 1, 1)
+    try:
+        with pytest.raises(WorkerFailed, match="building the env: ConfigError: .*gone.yaml: no such world file"):
+            vec.reset([0])
+    finally:
+        vec.close()

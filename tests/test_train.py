@@ -199,3 +199,22 @@ def test_init_starts_from_a_checkpoints_weights(reference_run, tmp_path):
     bad.write_bytes(b"")
     result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(tmp_path / "other"), "--init", str(bad)])
     assert result.exit_code == 2 and "empty file" in result.output and not (tmp_path / "other").exists()
+
+
+def test_one_worker_per_core_is_saved_resolved_and_resume_refuses_another_env_count(tiny_curriculum, tmp_path):
+    import os
+
+    import yaml
+
+    run_dir = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(tiny_curriculum), "--run-dir", str(run_dir), "--workers", "0",
+                                 "--max-steps", "64"])
+    assert result.exit_code == 0, result.output
+    assert yaml.safe_load((run_dir / "config.yaml").read_text())["ppo"]["workers"] == (os.cpu_count() or 1)
+    latest = run_dir / "checkpoints" / "latest.pt"
+    data = torch.load(latest, weights_only=True)
+    data["progress"]["max_steps"] = None  # unfinished, so resume would run
+    data["config"]["ppo"]["envs_per_worker"] = 1  # as if the run came from a machine making other envs
+    torch.save(data, latest)
+    result = runner.invoke(app, ["resume", str(run_dir)])
+    assert result.exit_code == 2 and "exact resume needs the same count" in result.output
