@@ -13,6 +13,7 @@ ppo:
   policy_lr: 3.0e-4
   value_lr: 1.0e-3
   envs_per_worker: 16
+  threads: 1  # a 256-wide MLP's update gains nothing from a second thread; on a busy machine 2 threads made it 15x slower
 task:
   max_episode_steps: 1000
 stages:

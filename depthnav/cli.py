@@ -43,12 +43,19 @@ def cli_errors(fn: Callable) -> Callable:
 
 
 def _training_display():
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+    """Two lines, each under 80 columns: stage, steps, elapsed and ETA; then the stage's figures."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.text import Text
 
-    progress = Progress(TextColumn("[bold]{task.description}"), BarColumn(), TextColumn("{task.completed:,}/{task.total:,} steps"),
-                        TextColumn("{task.fields[info]}"), TimeRemainingColumn(), console=console,
-                        disable=not console.is_terminal)
-    return progress
+    class TwoLines(Progress):
+        def get_renderables(self):
+            yield self.make_tasks_table(self.tasks)
+            for task in self.tasks:
+                yield Text("  " + task.fields.get("info", ""), no_wrap=True, overflow="ellipsis")
+
+    return TwoLines(TextColumn("[bold]{task.description}"), BarColumn(bar_width=12),
+                    TextColumn("{task.completed:,}/{task.total:,}"), TimeElapsedColumn(), TextColumn("ETA"),
+                    TimeRemainingColumn(), console=console, disable=not console.is_terminal)
 
 
 def _run_training(run: Callable, run_dir: Path, config_total: int | None) -> None:
@@ -58,8 +65,8 @@ def _run_training(run: Callable, run_dir: Path, config_total: int | None) -> Non
 
     def report(r: dict) -> None:
         progress.update(task, completed=r["step"],
-                        description=f"stage {r['stage_index'] + 1} {r['stage']}",
-                        info=f"ep {r['episodes']}  {r['steps_per_s']:.0f} steps/s  return {r['mean_return']:.1f}  "
+                        description=f"stage {r['stage_index'] + 1} {r['stage'][:14]}",
+                        info=f"{r['episodes']} episodes  {r['steps_per_s']:.0f} steps/s  return {r['mean_return']:.1f}  "
                              f"collisions {r['collision_rate']:.0%}")
         if not console.is_terminal:
             console.print(f"stage {r['stage']}: step {r['step']}, episodes {r['episodes']}, "
@@ -73,7 +80,9 @@ def _run_training(run: Callable, run_dir: Path, config_total: int | None) -> Non
         err.print(f"interrupted: the run is checkpointed in {run_dir}/checkpoints/latest.pt; "
                   f"continue with: depthnav resume {run_dir}", highlight=False)
         raise typer.Exit(130) from None
-    console.print(f"run finished: {run_dir} (metrics.csv, summary.json, learning curves, checkpoints/)")
+    made = [name for name in ("metrics.csv", "summary.json", "checkpoints/") if (run_dir / name).exists()]
+    made += ["learning curves"] if any(run_dir.glob("learning_curve_*.png")) else []
+    console.print(f"run finished: {run_dir} ({', '.join(made)})")
 
 
 def _total_steps(config, max_steps: int | None) -> int | None:

@@ -74,7 +74,7 @@ def make_optimizer(policy: ActorCritic, ppo: PPOConfig) -> torch.optim.Adam:
     return torch.optim.Adam([
         {"params": policy.actor_parameters(), "lr": ppo.policy_lr},
         {"params": policy.critic_parameters(), "lr": ppo.value_lr},
-    ], eps=ppo.adam_eps)
+    ], eps=ppo.adam_eps, foreach=True)  # one multi-tensor step instead of a loop over parameters
 
 
 def ppo_update(policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dict[str, torch.Tensor],

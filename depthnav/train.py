@@ -111,8 +111,9 @@ class Trainer:
     def run(self, env_states: list[dict] | None = None, obs: np.ndarray | None = None) -> None:
         try:
             self._run(env_states, obs)
-        finally:  # also on Ctrl-C: summary.json says how far the run got ("finished": false)
+        finally:  # also on Ctrl-C or --max-steps: summary.json says how far the run got, the curve is current
             self.write_summary()
+            self.draw_current_curve()
 
     def _run(self, env_states: list[dict] | None, obs: np.ndarray | None) -> None:
         cfg, pr = self.config, self.progress
@@ -257,6 +258,14 @@ class Trainer:
         pr.stage_steps = pr.stage_episodes = 0
         pr.window, pr.best = [], None
         ckpt.save(self.run_dir / "checkpoints" / "latest.pt", self.state(None, None))
+
+    def draw_current_curve(self) -> None:
+        """The learning curve of the stage in progress (a stage that ended drew its own)."""
+        pr, stages = self.progress, self.config.stages
+        metrics = self.run_dir / "metrics.csv"
+        if pr.stage < len(stages) and pr.stage_episodes > 0 and metrics.exists():
+            stage = stages[pr.stage]
+            learning_curve(metrics, stage.name, stage.world, self.run_dir / f"learning_curve_{pr.stage}_{stage.name}.png")
 
     def write_summary(self) -> None:
         pr = self.progress

@@ -218,3 +218,11 @@ def test_one_worker_per_core_is_saved_resolved_and_resume_refuses_another_env_co
     torch.save(data, latest)
     result = runner.invoke(app, ["resume", str(run_dir)])
     assert result.exit_code == 2 and "exact resume needs the same count" in result.output
+
+
+def test_a_run_stopped_by_max_steps_draws_its_learning_curve(tiny_curriculum, tmp_path):
+    run_dir = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(tiny_curriculum), "--run-dir", str(run_dir), "--max-steps", "64"])
+    assert result.exit_code == 0, result.output
+    assert (run_dir / "learning_curve_0_first.png").read_bytes()[:4] == b"\x89PNG"
+    assert "learning curves" in result.output
