@@ -15,4 +15,5 @@ else:
     for _world, _id in (("maze", "depthnav/Maze-v0"), ("corridor", "depthnav/Corridor-v0"),
                         ("unseen", "depthnav/Unseen-v0"), ("procedural:train", "depthnav/Procedural-v0")):
         if _id not in _registry:
-            _register(_id, entry_point="depthnav.env:DepthNavEnv", kwargs={"world": _world})
+            # registered ids act in [-1, 1]^2 (mapped to (v, w) inside; the command is in info["command"])
+            _register(_id, entry_point="depthnav.env:DepthNavEnv", kwargs={"world": _world, "normalized_actions": True})

@@ -50,7 +50,8 @@ class DepthNavEnv(gym.Env):
 
     def __init__(self, world: str = "maze", camera: CameraConfig | None = None,
                  preprocess: PreprocessConfig | None = None, task: TaskConfig | None = None, train: bool = False,
-                 observation: ObservationConfig | None = None, generator: GeneratorConfig | None = None):
+                 observation: ObservationConfig | None = None, generator: GeneratorConfig | None = None,
+                 normalized_actions: bool = False):
         self.camera_config = camera or CameraConfig()
         self.observation = observation or ObservationConfig()
         self.preprocess_config = preprocess or PreprocessConfig()
@@ -70,8 +71,14 @@ class DepthNavEnv(gym.Env):
             low, high = self.pipeline.bounds
             shape = self.pipeline.output_shape(self.camera.height, self.camera.width)
             self.observation_space = gym.spaces.Box(low, high, shape, np.float32)
-        self.action_space = gym.spaces.Box(np.array([0.0, -self.task.w_max], np.float32),
-                                           np.array([self.task.v_max, self.task.w_max], np.float32))
+        # physical (v, w) for the project's trainer, export and runtime; [-1, 1]^2 for generic RL libraries
+        # (SB3's Gaussian with std 1 saturates on physical bounds and drives bang-bang)
+        self.normalized_actions = normalized_actions
+        if normalized_actions:
+            self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        else:
+            self.action_space = gym.spaces.Box(np.array([0.0, -self.task.w_max], np.float32),
+                                               np.array([self.task.v_max, self.task.w_max], np.float32))
         self.dt = 1.0 / self.task.control_hz
         rule_value = self.task.depth_rule_value * self.camera_config.gray_max_m / 255.0
         self._touch_depth_m = rule_value + 0.5 * self.camera_config.gray_max_m / 255.0  # gray rounds to <= value
@@ -126,6 +133,9 @@ class DepthNavEnv(gym.Env):
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         if not np.all(np.isfinite(np.asarray(action, np.float64))):
             raise ValueError(f"action must be finite (v, w), got {list(np.asarray(action).ravel())}")
+        if self.normalized_actions:
+            a = np.clip(np.asarray(action, np.float64), -1.0, 1.0)
+            action = ((a[0] + 1) / 2 * self.task.v_max, a[1] * self.task.w_max)
         v = float(np.clip(action[0], 0.0, self.task.v_max))
         w = float(np.clip(action[1], -self.task.w_max, self.task.w_max))
         self.last_action = np.array([v, w], np.float32)
@@ -190,7 +200,7 @@ class DepthNavEnv(gym.Env):
         pose = self.robot.pose
         return {"pose": (pose.x, pose.y, pose.yaw), "distance_m": self.distance, "steps": self.steps,
                 "goal_reached": self.world.in_goal(pose.x, pose.y), "collision": collision,
-                "hit_class": hit_class, "reward_terms": terms}
+                "hit_class": hit_class, "reward_terms": terms, "command": tuple(float(a) for a in self.last_action)}
 
     # -- exact resume ---------------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:

@@ -25,7 +25,28 @@ def test_every_world_passes_check_env_without_warnings(env_id):
         warnings.simplefilter("error")
         check_env(env, skip_render_check=True)
     assert env.observation_space.shape == (1, 27, 64)
+    assert np.allclose(env.action_space.low, [-1, -1]) and np.allclose(env.action_space.high, [1, 1])
+    env.close()
+
+
+def test_physical_action_space_for_the_projects_trainer():
+    env = DepthNavEnv("maze")
     assert np.allclose(env.action_space.low, [0, -0.5]) and np.allclose(env.action_space.high, [0.22, 0.5])
+    env.close()
+
+
+def test_normalized_actions_map_to_the_command_and_pass_sb3s_checker():
+    from stable_baselines3.common.env_checker import check_env as sb3_check_env
+
+    env = gym.make("depthnav/Procedural-v0").unwrapped
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sb3_check_env(env, warn=True, skip_render_check=True)
+    # the one warning left is about the observation by design (the paper's float input in [-1, 1], not uint8 pixels)
+    assert [str(w.message) for w in caught if "is an image but its `dtype` is (float32)" not in str(w.message)] == []
+    env.reset(seed=0)
+    _, _, _, _, info = env.step(np.array([0.0, -1.0], np.float32))
+    assert info["command"] == pytest.approx((0.11, -0.5), abs=1e-6)
     env.close()
 
 
