@@ -45,7 +45,7 @@ def test_normalized_actions_map_to_the_command_and_pass_sb3s_checker():
     # what is left is about the observation, by design (the paper's float input in [-1, 1], not uint8 pixels):
     # no warning about the action space any more
     messages = [str(w.message) for w in caught]
-    assert messages and all("observation" in m and "action space" not in m for m in messages), messages
+    assert messages and all("image" in m and "action" not in m for m in messages), messages
     env.reset(seed=0)
     _, _, _, _, info = env.step(np.array([0.0, -1.0], np.float32))
     assert info["command"] == pytest.approx((0.11, -0.5), abs=1e-6)
