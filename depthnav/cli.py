@@ -227,6 +227,7 @@ def _print_report(report: dict) -> None:
     nav = report["mean_nav_time_s"]
     rows = [("success rate", f"{report['success_rate']:.1%} (95% CI {lo:.1%}-{hi:.1%})"),
             ("collision rate", f"{report['collision_rate']:.1%}"),
+            ("collision-free survival", f"{report['survival_rate']:.1%}"),
             ("collisions by class", ", ".join(f"{k} {v}" for k, v in report["collisions_by_class"].items())),
             ("timeout rate", f"{report['timeout_rate']:.1%}"),
             ("mean navigation time (successes)", "n/a" if nav is None else f"{nav:.1f} s"),

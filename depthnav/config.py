@@ -40,6 +40,27 @@ class ArtefactConfig:
 
 
 @dataclass(frozen=True)
+class RandomizeConfig:
+    """Per-episode sensor and mount randomization in training (eval uses the nominal sensor): each value is
+    the half-width of a uniform draw around the camera's own setting; 0 (the default) keeps it fixed."""
+
+    tilt_deg: float = 0.0  # e.g. 2: tilt in [tilt - 2, tilt + 2] deg
+    mount_height_m: float = 0.0  # e.g. 0.01
+    hfov_deg: float = 0.0  # e.g. 2
+    surface_hole_prob: float = 0.0  # e.g. 0.1: the dark/reflective hole rate, clipped to [0, 1]
+    noise_scale: float = 0.0  # e.g. 0.5: noise_coeff times a factor in [0.5, 1.5]
+
+    def __post_init__(self) -> None:
+        for name, top in (("tilt_deg", 10), ("mount_height_m", 0.05), ("hfov_deg", 10), ("surface_hole_prob", 1),
+                          ("noise_scale", 1)):
+            check(0 <= getattr(self, name) <= top, name, f"must be in [0, {top}], got {getattr(self, name)}")
+
+    @property
+    def active(self) -> bool:
+        return any(getattr(self, name) > 0 for name in self.__dataclass_fields__)
+
+
+@dataclass(frozen=True)
 class CameraConfig:
     """Pinhole model of the RealSense D455 depth stream, mounted on top of the robot."""
 
@@ -56,6 +77,7 @@ class CameraConfig:
     near_clip_m: float = 0.02
     far_clip_m: float = 12.0
     artefacts: ArtefactConfig = field(default_factory=ArtefactConfig)
+    randomize: RandomizeConfig = field(default_factory=RandomizeConfig)
 
     def __post_init__(self) -> None:
         check(0 < self.hfov_deg < 170, "hfov_deg", f"must be in (0, 170) degrees, got {self.hfov_deg}")
@@ -109,8 +131,10 @@ class TaskConfig:
     depth_rule: bool = True  # the paper's collision rule, on the artefact-free frame
     depth_rule_value: int = 7  # grayscale value counted as "touching"
     depth_rule_fraction: float = 0.05
+    action_latency_steps: int = 0  # 1: each command takes effect one control step late (as over a busy link)
 
     def __post_init__(self) -> None:
+        check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")
         check(self.collision_penalty <= 0, "collision_penalty", f"must be <= 0, got {self.collision_penalty}")
         check(self.max_episode_steps >= 1, "max_episode_steps", f"must be >= 1, got {self.max_episode_steps}")
         check(0 < self.control_hz <= 100, "control_hz", f"must be in (0, 100], got {self.control_hz}")

@@ -17,6 +17,7 @@ no holes: a hole (0) would otherwise count as "touching" on every dark wall.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 import gymnasium as gym
@@ -85,14 +86,37 @@ class DepthNavEnv(gym.Env):
         self.steps = 0
         self.distance = 0.0
         self.last_action = np.zeros(2, np.float32)
+        self.pending = np.zeros(2, np.float32)  # the command still to take effect (action_latency_steps: 1)
         self.last_depth: np.ndarray | None = None
         self.last_clean: np.ndarray | None = None
+
+    def _randomize_camera(self, sample: list[float] | None = None) -> None:
+        """Draw this episode's tilt, mount height, FOV, hole rate and noise (training only), or restore a draw."""
+        cam, rnd = self.camera_config, self.camera_config.randomize
+        if sample is None:
+            if not (self.train and rnd.active):
+                return
+            u = self.np_random.uniform(-1.0, 1.0, 5)
+            sample = [cam.tilt_deg + u[0] * rnd.tilt_deg, cam.mount_height_m + u[1] * rnd.mount_height_m,
+                      cam.hfov_deg + u[2] * rnd.hfov_deg,
+                      float(np.clip(cam.artefacts.surface_hole_prob + u[3] * rnd.surface_hole_prob, 0, 1)),
+                      cam.artefacts.noise_coeff * (1 + u[4] * rnd.noise_scale)]
+        tilt, height, hfov, holes, noise = sample
+        self.episode_camera = replace(cam, tilt_deg=tilt, mount_height_m=height, hfov_deg=hfov,
+                                      artefacts=replace(cam.artefacts, surface_hole_prob=holes, noise_coeff=noise))
+        self.camera = DepthCamera(self.episode_camera, self.client, (self.camera.width, self.camera.height),
+                                  self.world.special_surface_bodies)
+
+    def _camera_sample(self) -> list[float]:
+        c = self.episode_camera
+        return [c.tilt_deg, c.mount_height_m, c.hfov_deg, c.artefacts.surface_hole_prob, c.artefacts.noise_coeff]
 
     def _build(self, spec: WorldSpec) -> None:
         """(Re)build the world, robot and camera in this env's client; a rebuild drops every old body."""
         p.resetSimulation(physicsClientId=self.client)
         self.world = World(spec, self.client)
         self.robot = Robot(self.client, ignore_bodies=(self.world.floor,))
+        self.episode_camera = self.camera_config
         scale = self.preprocess_config.scale if self.preprocess_config.resize else None
         self.camera = DepthCamera(self.camera_config, self.client, render_size(self.camera_config, scale),
                                   self.world.special_surface_bodies)
@@ -120,6 +144,7 @@ class DepthNavEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
         self._next_world(seed)
+        self._randomize_camera()
         self.world.place_obstacles(self.np_random)
         x, y, yaw = self.world.sample_spawn(self.np_random, SPAWN_CLEARANCE_M)
         if options and "pose" in options:
@@ -127,6 +152,7 @@ class DepthNavEnv(gym.Env):
         self.robot.set_pose(Pose(float(x), float(y), float(yaw)))
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
+        self.pending = np.zeros(2, np.float32)
         obs, _ = self._observe()
         return obs, self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
@@ -138,6 +164,8 @@ class DepthNavEnv(gym.Env):
             action = ((a[0] + 1) / 2 * self.task.v_max, a[1] * self.task.w_max)
         v = float(np.clip(action[0], 0.0, self.task.v_max))
         w = float(np.clip(action[1], -self.task.w_max, self.task.w_max))
+        if self.task.action_latency_steps:
+            (v, w), self.pending = self.pending.tolist(), np.array([v, w], np.float32)
         self.last_action = np.array([v, w], np.float32)
         before = self.robot.pose
         hit = self.robot.drive(v, w, self.dt)
@@ -180,7 +208,7 @@ class DepthNavEnv(gym.Env):
             too_near = self.task.depth_rule and near > self.task.depth_rule_fraction * ranges.size
             return self.privileged_obs(ranges), bool(too_near)
         clean, mask = self.camera.render(self.robot.pose)
-        depth = apply_artefacts(clean, mask, self.camera.special, self.camera_config, self.np_random)
+        depth = apply_artefacts(clean, mask, self.camera.special, self.episode_camera, self.np_random)
         self.last_clean, self.last_depth = clean, depth
         obs = self.pipeline(depth, self.np_random, train=self.train)
         too_near = False
@@ -209,8 +237,8 @@ class DepthNavEnv(gym.Env):
         rng = self.np_random.bit_generator.state
         return {"rng": _stringify(rng), "pose": [pose.x, pose.y, pose.yaw], "steps": self.steps,
                 "distance": self.distance, "obstacles": [list(q) for q in self.world.poses],
-                "last_action": [float(a) for a in self.last_action],
-                "world": [self.world_index, self.world_episodes]}
+                "last_action": [float(a) for a in self.last_action], "pending": [float(a) for a in self.pending],
+                "world": [self.world_index, self.world_episodes], "camera": self._camera_sample()}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -221,6 +249,9 @@ class DepthNavEnv(gym.Env):
         self.robot.set_pose(Pose(*state["pose"]))
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
+        self.pending = np.array(state.get("pending", [0.0, 0.0]), np.float32)
+        if "camera" in state and state["camera"] != self._camera_sample():
+            self._randomize_camera(state["camera"])
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):

@@ -136,6 +136,8 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         "success_rate": wins / n,
         "success_ci95": [lo, hi],
         "collision_rate": outcomes.count("collision") / n,
+        # no collision before the goal or the time limit: what a roaming policy is trained for
+        "survival_rate": 1 - outcomes.count("collision") / n,
         "collisions_by_class": by_class,
         "timeout_rate": outcomes.count("timeout") / n,
         "mean_nav_time_s": float(np.mean([r.nav_time_s for r in successful])) if successful else None,

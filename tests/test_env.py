@@ -134,3 +134,44 @@ def test_state_round_trip_continues_identically():
     again = [env.step(np.array([0.2, -0.1], np.float32))[0] for _ in range(5)]
     assert all(np.array_equal(a, b) for a, b in zip(after, again))
     env.close()
+
+
+def test_sensor_randomization_varies_per_training_episode_only_and_resumes_exactly():
+    from dataclasses import replace as dc_replace
+
+    from depthnav.config import CameraConfig, RandomizeConfig
+
+    cam = dc_replace(CameraConfig(), randomize=RandomizeConfig(tilt_deg=2, mount_height_m=0.01, hfov_deg=2,
+                                                               surface_hole_prob=0.1, noise_scale=0.5))
+    env = DepthNavEnv("maze", camera=cam, train=True)
+    draws = []
+    for seed in range(4):
+        env.reset(seed=seed)
+        c = env.episode_camera
+        draws.append((c.tilt_deg, c.mount_height_m, c.hfov_deg))
+        assert 8 <= c.tilt_deg <= 12 and 0.19 <= c.mount_height_m <= 0.21 and 85 <= c.hfov_deg <= 89
+        assert 0.5 * 0.004 <= c.artefacts.noise_coeff <= 1.5 * 0.004
+    assert len(set(draws)) == 4
+    state = env.get_state()
+    ahead = [env.step(np.array([0.1, 0.2], np.float32))[0] for _ in range(3)]
+    other = DepthNavEnv("maze", camera=cam, train=True)
+    other.reset(seed=99)
+    other.set_state(state)
+    assert other.episode_camera == env.episode_camera
+    assert all(np.array_equal(a, b) for a, b in zip(ahead, [other.step(np.array([0.1, 0.2], np.float32))[0] for _ in range(3)]))
+    nominal = DepthNavEnv("maze", camera=cam, train=False)
+    nominal.reset(seed=0)
+    assert nominal.episode_camera.tilt_deg == 10.0 and nominal.episode_camera.hfov_deg == 87.0
+    for e in (env, other, nominal):
+        e.close()
+
+
+def test_action_latency_applies_each_command_one_step_late():
+    from depthnav.config import TaskConfig
+
+    env = DepthNavEnv("maze", task=TaskConfig(action_latency_steps=1))
+    env.reset(seed=0)
+    _, _, _, _, first = env.step(np.array([0.2, 0.3], np.float32))
+    _, _, _, _, second = env.step(np.array([0.0, 0.0], np.float32))
+    assert first["command"] == (0.0, 0.0) and second["command"] == pytest.approx((0.2, 0.3))
+    env.close()
