@@ -215,14 +215,26 @@ class NetworkConfig:
 
 @dataclass(frozen=True)
 class TargetConfig:
-    """Stop a stage early once the rolling metric over `window` episodes reaches threshold."""
+    """Stop a stage early once the rolling metric over `window` episodes reaches threshold.
 
-    metric: Literal["collision_free_rate", "mean_return"]
+    ``validation_success``: every `every_updates` updates the policy drives `episodes` deterministic
+    episodes of `world` (the validation split, never a test world); the stage ends when the success
+    rate reaches threshold, and the best such policy is kept as best_validation.pt.
+    """
+
+    metric: Literal["collision_free_rate", "mean_return", "validation_success"]
     threshold: float
     window: int = 100
+    world: str = "procedural:validation"
+    episodes: int = 20
+    every_updates: int = 10
+    time_limit_s: float = 120.0
 
     def __post_init__(self) -> None:
         check(self.window >= 1, "window", f"must be >= 1, got {self.window}")
+        check(self.episodes >= 1 and self.every_updates >= 1, "episodes", "episodes and every_updates must be >= 1")
+        check(not self.world.startswith("procedural:") or self.world == "procedural:validation", "world",
+              f"a stage may be gated on the validation split only (procedural:validation), got '{self.world}'")
 
 
 @dataclass(frozen=True)

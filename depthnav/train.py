@@ -31,7 +31,7 @@ from .vecenv import EnvSpec, VecEnv
 
 METRIC_FIELDS = ["kind", "stage", "update", "step", "episode", "return", "length", "collision", "hit_class",
                  "distance_m", "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "steps_per_s",
-                 "rolling_return", "collision_free_rate"]
+                 "rolling_return", "collision_free_rate", "validation_success"]
 PLOT_EVERY_UPDATES = 5
 
 
@@ -48,6 +48,8 @@ class Progress:
     episodes: int = 0
     window: list[list[float]] = field(default_factory=list)  # [return, collided] of this stage's recent episodes
     best: float | None = None
+    validation: float | None = None  # the stage's latest validation success (metric validation_success)
+    best_validation: float | None = None
     metrics_bytes: int = 0
     stages_done: list[dict[str, Any]] = field(default_factory=list)
 
@@ -84,6 +86,8 @@ def stage_finished(stage: StageConfig, progress: Progress) -> str | None:
         return "step budget"
     if stage.max_episodes is not None and progress.stage_episodes >= stage.max_episodes:
         return "episode budget"
+    if stage.target is not None and stage.target.metric == "validation_success":
+        return "target" if progress.validation is not None and progress.validation >= stage.target.threshold else None
     if stage.target is not None and len(progress.window) >= stage.target.window:
         mean_return, free_rate = progress.rolling(stage.target.window)
         value = free_rate if stage.target.metric == "collision_free_rate" else mean_return
@@ -131,6 +135,7 @@ class Trainer:
                     started = time.perf_counter()
                     buffer, obs = self.collect(vec, obs, stage)
                     stats = self.update(buffer)
+                    self.validate(stage)
                     reason = stage_finished(stage, pr)
                     self.log_update(stage, stats, time.perf_counter() - started, final=reason is not None)
                     if reason is not None:
@@ -179,6 +184,26 @@ class Trainer:
         stats = ppo_update(self.policy, self.optimizer, batch, self.config.ppo)
         self.progress.update += 1
         return stats
+
+    def validate(self, stage: StageConfig) -> None:
+        """The validation_success metric: deterministic episodes on the validation split, every few updates."""
+        target, pr = stage.target, self.progress
+        if target is None or target.metric != "validation_success" or pr.update % target.every_updates != 0:
+            return
+        from .evaluate import LearnedController, eval_setup, evaluate
+
+        torch.set_num_threads(1)
+        self.policy.eval()
+        results, _ = evaluate(target.world, LearnedController(self.policy), eval_setup(self.config, target.time_limit_s),
+                              target.episodes, seed=0)
+        pr.validation = float(np.mean([r.outcome == "success" for r in results]))
+        self.write_row({"kind": "validation", "stage": stage.name, "update": pr.update, "step": pr.step,
+                        "validation_success": round(pr.validation, 4)})
+        if pr.best_validation is None or pr.validation > pr.best_validation:
+            pr.best_validation = pr.validation
+            ckpt.save(self.run_dir / "checkpoints" / "best_validation.pt",
+                      {**self.policy_file(), "stage": stage.name, "validation_success": pr.validation,
+                       "validation_world": target.world})
 
     # -- logging ------------------------------------------------------------------------------------
     def write_row(self, row: dict[str, Any]) -> None:
@@ -256,7 +281,7 @@ class Trainer:
         ckpt.save(self.run_dir / "checkpoints" / f"stage{pr.stage}_{stage.name}.pt", self.policy_file())
         pr.stage += 1
         pr.stage_steps = pr.stage_episodes = 0
-        pr.window, pr.best = [], None
+        pr.window, pr.best, pr.validation = [], None, None
         ckpt.save(self.run_dir / "checkpoints" / "latest.pt", self.state(None, None))
 
     def draw_current_curve(self) -> None:

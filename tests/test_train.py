@@ -226,3 +226,31 @@ def test_a_run_stopped_by_max_steps_draws_its_learning_curve(tiny_curriculum, tm
     assert result.exit_code == 0, result.output
     assert (run_dir / "learning_curve_0_first.png").read_bytes()[:4] == b"\x89PNG"
     assert "learning curves" in result.output
+
+
+def test_a_stage_gated_on_validation_success_evaluates_and_keeps_the_best(tmp_path):
+    curriculum = tmp_path / "gated.yaml"
+    curriculum.write_text(
+        "seed: 1\nppo: {rollout_steps: 32, minibatch_size: 16, epochs: 1, workers: 1, envs_per_worker: 2}\n"
+        "task: {max_episode_steps: 10}\nstages:\n"
+        "  - {name: gen, world: procedural:train, max_steps: 320,\n"
+        "     target: {metric: validation_success, threshold: 0.0, episodes: 2, every_updates: 2, time_limit_s: 1}}\n"
+        "  - {name: maze, world: maze, max_steps: 32}\n")
+    run_dir = tmp_path / "run"
+    result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(run_dir)])
+    assert result.exit_code == 0, result.output
+    rows = list(csv.DictReader(open(run_dir / "metrics.csv")))
+    validation = [r for r in rows if r["kind"] == "validation"]
+    assert [int(r["update"]) for r in validation] == [2]  # threshold 0: the first validation ends the stage
+    summary = json.loads((run_dir / "summary.json").read_text())
+    assert summary["stages"][0]["reason"] == "target" and summary["stages"][0]["steps"] == 64
+    best = ckpt.load(run_dir / "checkpoints" / "best_validation.pt")
+    assert best["validation_world"] == "procedural:validation" and best["validation_success"] == 0.0
+
+
+def test_a_test_split_cannot_gate_a_stage(tmp_path):
+    curriculum = tmp_path / "peek.yaml"
+    curriculum.write_text("stages:\n  - {name: s, world: maze, max_steps: 10,\n"
+                          "     target: {metric: validation_success, threshold: 0.5, world: 'procedural:test'}}\n")
+    result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(tmp_path / "run")])
+    assert result.exit_code == 2 and "validation split only" in result.output
