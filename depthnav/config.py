@@ -311,9 +311,11 @@ class RunConfig:
 
 def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> RunConfig:
     """Load a curriculum file, apply --set KEY=VALUE overrides and check every world exists."""
+    from .data import shipped
     from .worldgen import split_of  # late imports: both import config
     from .worlds import resolve_world
 
+    path = shipped(path, "curricula")
     data = load_yaml(path)
     if data is None:
         data = {}

@@ -77,9 +77,12 @@ class DistillConfig:
 
 
 def load_distill_config(path: Path) -> DistillConfig:
+    from .data import shipped
     from .worldgen import check_world
 
+    path = shipped(path, "curricula")
     config = build(DistillConfig, load_yaml(path), path)
+    config = replace(config, teacher=str(shipped(Path(config.teacher), "checkpoints")))
     for i, world in enumerate(config.worlds):
         try:
             check_world(world)

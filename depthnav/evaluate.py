@@ -15,12 +15,13 @@ from typing import Any, Callable, Protocol
 
 import numpy as np
 
+from .data import data_dir
 from .config import CameraConfig, ObservationConfig, PreprocessConfig, RunConfig, TaskConfig
 from .env import DepthNavEnv
 from .errors import CheckpointError
 from .worlds import OBSTACLE_CLASSES, WALL
 
-CHECKPOINTS = Path(__file__).resolve().parent.parent / "checkpoints"
+CHECKPOINTS = data_dir("checkpoints")
 STUDENT_CHECKPOINT = CHECKPOINTS / "student.pt"  # the navigating policy (teacher -> DAgger student)
 PAPER_CHECKPOINT = CHECKPOINTS / "paper.pt"  # the paper's method (pure PPO from pixels), kept for comparison
 SPIN_FRACTION = 0.5  # an episode "spins" when most of its steps turn in place

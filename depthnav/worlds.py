@@ -18,10 +18,11 @@ import cv2
 import numpy as np
 from .quiet_pybullet import p
 
+from .data import data_dir
 from .errors import ConfigError
 from .strictyaml import build, check, load_yaml
 
-WORLDS_DIR = Path(__file__).resolve().parent.parent / "worlds"
+WORLDS_DIR = data_dir("worlds")
 OBSTACLE_CLASSES = ("person", "cabinet", "box", "brick")
 WALL = "wall"
 MAP_RES_M = 0.05  # resolution of the 2-D occupancy map (planner, spawn checks, plots)

@@ -103,3 +103,35 @@ def test_a_worker_that_cannot_build_its_env_says_why(tmp_path):
             vec.reset([0])
     finally:
         vec.close()
+
+
+def test_an_installed_wheel_finds_its_worlds_curricula_and_checkpoints(tmp_path):
+    repo = Path(__file__).resolve().parent.parent
+    wheel_dir, target, work = tmp_path / "wheel", tmp_path / "site", tmp_path / "elsewhere"
+    work.mkdir()
+    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", str(repo),
+                            "-w", str(wheel_dir)], capture_output=True, text=True, timeout=300)
+    assert build.returncode == 0, build.stderr
+    install = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target),
+                              *map(str, wheel_dir.glob("*.whl"))], capture_output=True, text=True, timeout=300)
+    assert install.returncode == 0, install.stderr
+    env = {**__import__("os").environ, "PYTHONPATH": str(target)}
+
+    def cli(*args):
+        return subprocess.run([sys.executable, "-m", "depthnav.cli", *args], capture_output=True, text=True,
+                              timeout=300, cwd=work, env=env)
+
+    where = subprocess.run([sys.executable, "-c", "import depthnav; print(depthnav.__file__)"], capture_output=True,
+                           text=True, cwd=work, env=env)
+    assert where.stdout.startswith(str(target))  # the wheel, not this checkout
+    out = cli("eval", "--world", "unseen", "--policy", "map", "--episodes", "1")
+    assert out.returncode == 0 and "success rate" in out.stdout, out.stderr
+    out = cli("eval", "--world", "maze", "--episodes", "1", "--time-limit", "2", "--json", "r.json")  # default checkpoint
+    assert out.returncode == 0, out.stderr
+    import json
+
+    assert json.loads((work / "r.json").read_text())["checkpoint"].startswith(str(target / "depthnav" / "_data" / "checkpoints"))
+    out = cli("train", "curricula/paper.yaml", "--max-steps", "1", "--set", "ppo.rollout_steps=8",
+              "--set", "ppo.minibatch_size=8", "--set", "ppo.workers=1", "--set", "ppo.envs_per_worker=1",
+              "--run-dir", str(work / "run"))
+    assert out.returncode == 0, out.stderr

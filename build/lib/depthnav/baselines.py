@@ -1,0 +1,161 @@
+"""Two honest baselines that drive the same env through the same episodes as the learned policy.
+
+- ReactiveController: hand-written, no learning, steers from the same preprocessed depth image.
+  Each pixel is an obstacle when it reads nearer than the flat floor would at that row (so low
+  bricks count, the floor does not); the nearest obstacle per column sector decides: drive toward
+  the most open sector, or turn in place (keeping the turn's direction) when the way ahead is shut.
+- MapPlanner: knows the world's ground-truth map and the robot's pose (the paper's map-based ROS
+  navigation stand-in): A* on the 5 cm occupancy grid grown by the robot's radius, with a cost for
+  passing near walls, then pure pursuit along the path.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import cv2
+import numpy as np
+
+from .config import CameraConfig, PreprocessConfig, TaskConfig
+from .robot import RADIUS_M
+from .worlds import MAP_RES_M, World
+
+
+class ReactiveController:
+    """Depth-image reactive steering (no learning)."""
+
+    name = "reactive"
+
+    def __init__(self, camera: CameraConfig, preprocess: PreprocessConfig, task: TaskConfig, sectors: int = 7):
+        self.task, self.pre, self.sectors = task, preprocess, sectors
+        self.gray_max = camera.gray_max_m
+        rows = round(camera.height * preprocess.scale) if preprocess.resize else camera.height
+        keep = preprocess.keep_rows if preprocess.crop else rows
+        fy = (rows / 2) / math.tan(math.radians(camera.vfov_deg) / 2)
+        below = (np.arange(keep) + 0.5 - rows / 2) / fy  # tan of each row's ray angle below the optical axis
+        tilt = math.radians(camera.tilt_deg)
+        drop = math.sin(tilt) + below * math.cos(tilt)  # downward component of the ray (planar z = 1)
+        with np.errstate(divide="ignore"):
+            floor = np.where(drop > 0, camera.mount_height_m / np.maximum(drop, 1e-9), np.inf)
+        self.floor_depth = floor[:, None]  # planar depth at which each row would see the floor
+        self.turn = 0.0
+
+    def reset(self, env) -> None:
+        self.turn = 0.0
+
+    def act(self, obs: np.ndarray, env=None) -> np.ndarray:
+        img = obs[0]
+        gray = (img * self.pre.std + self.pre.mean) * 255 if self.pre.normalize else img
+        depth = gray * (self.gray_max / 255.0)
+        obstacle = (depth < 0.85 * self.floor_depth) & (depth > 0)
+        near = np.where(obstacle, depth, np.inf)
+        clearance = np.array([np.min(s) for s in np.array_split(near, self.sectors, axis=1)])
+        clearance = np.minimum(clearance, 4.0)
+        mid = self.sectors // 2
+        ahead = clearance[mid - 1 : mid + 2].min()
+        v_max, w_max = self.task.v_max, self.task.w_max
+        # shut ahead, or something at the edge of view about to come within the 0.2 m rule:
+        # turn in place toward the open side, and keep turning that way until clear
+        if ahead < 0.5 or clearance.min() < 0.3:
+            if self.turn == 0.0:
+                self.turn = 1.0 if clearance[:mid].sum() > clearance[mid + 1 :].sum() else -1.0
+            return np.array([0.0, self.turn * w_max], np.float32)
+        self.turn = 0.0
+        # columns run left to right in the image and positive w turns left: steer toward room,
+        # and away from whichever side is nearest
+        left, right = clearance[:mid].mean(), clearance[mid + 1 :].mean()
+        steer = 1.2 * (left - right) / max(left + right, 1e-6)
+        steer += 0.5 * (max(0.0, 0.8 - clearance[mid + 1 :].min()) - max(0.0, 0.8 - clearance[:mid].min()))
+        v = v_max * float(np.clip((ahead - 0.4) / 1.0, 0.2, 1.0))
+        return np.array([v, float(np.clip(steer, -1, 1)) * w_max], np.float32)
+
+
+class MapPlanner:
+    """Ground-truth map + pose: A* path, then pure pursuit."""
+
+    name = "map"
+
+    def __init__(self, task: TaskConfig, lookahead_m: float = 0.35, margin_m: float = 0.1):
+        self.task, self.lookahead, self.margin = task, lookahead_m, margin_m
+        self.path: np.ndarray | None = None
+
+    def reset(self, env) -> None:
+        world: World = env.world
+        pose = env.robot.pose
+        self.path = plan(world, (pose.x, pose.y), RADIUS_M + self.margin)
+        self.index = 0
+
+    def act(self, obs: np.ndarray, env) -> np.ndarray:
+        pose = env.robot.pose
+        if self.path is None or len(self.path) == 0:
+            return np.array([0.0, 0.0], np.float32)
+        d = np.hypot(self.path[:, 0] - pose.x, self.path[:, 1] - pose.y)
+        self.index = max(self.index, int(np.argmin(d[self.index : self.index + 40])) + self.index)
+        ahead = np.nonzero(d[self.index :] > self.lookahead)[0]
+        target = self.path[self.index + ahead[0]] if len(ahead) else self.path[-1]
+        err = math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw
+        err = math.atan2(math.sin(err), math.cos(err))
+        w = float(np.clip(2.0 * err, -self.task.w_max, self.task.w_max))
+        if abs(err) > 0.5:
+            return np.array([0.0, w], np.float32)
+        return np.array([self.task.v_max * math.cos(err), w], np.float32)
+
+
+def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarray | None:
+    """A* from start to the nearest goal cell on the grown map; a cost keeps the path off the walls."""
+    occ = world.occupancy_map(inflate_m)
+    free = (1 - occ).astype(np.uint8)
+    clearance = cv2.distanceTransform(free, cv2.DIST_L2, 5) * MAP_RES_M
+    cost = 1.0 + 2.0 / (1.0 + 10.0 * clearance)
+    rows, cols = occ.shape
+    goal = np.zeros_like(occ, bool)
+    for r, row in enumerate(world.rows):
+        for c, ch in enumerate(row):
+            if ch == "G":
+                y0 = int(round((len(world.rows) - 1 - r) * world.spec.cell_m / MAP_RES_M))
+                x0 = int(round(c * world.spec.cell_m / MAP_RES_M))
+                k = int(round(world.spec.cell_m / MAP_RES_M))
+                goal[y0 : y0 + k, x0 : x0 + k] = True
+    goal &= occ == 0
+    if not goal.any():
+        return None
+    gy, gx = np.nonzero(goal)
+    gy, gx = gy[:: max(1, len(gy) // 50)], gx[:: max(1, len(gx) // 50)]  # a thinned goal set keeps h() cheap
+    s = (min(rows - 1, int(start[1] / MAP_RES_M)), min(cols - 1, int(start[0] / MAP_RES_M)))
+    if occ[s]:  # starting inside the grown map (close to a wall): step to the nearest free cell
+        fy, fx = np.nonzero(occ == 0)
+        i = int(np.argmin((fy - s[0]) ** 2 + (fx - s[1]) ** 2))
+        s = (int(fy[i]), int(fx[i]))
+
+    def h(cell: tuple[int, int]) -> float:
+        return float(np.min(np.hypot(gy - cell[0], gx - cell[1])))
+
+    steps = [(-1, 0, 1.0), (1, 0, 1.0), (0, -1, 1.0), (0, 1, 1.0), (-1, -1, 1.414), (-1, 1, 1.414), (1, -1, 1.414), (1, 1, 1.414)]
+    best = {s: 0.0}
+    parent: dict[tuple[int, int], tuple[int, int]] = {}
+    heap = [(h(s), 0.0, s)]
+    end = None
+    while heap:
+        _, g, cell = heapq.heappop(heap)
+        if g > best.get(cell, math.inf):
+            continue
+        if goal[cell]:
+            end = cell
+            break
+        for dr, dc, length in steps:
+            nxt = (cell[0] + dr, cell[1] + dc)
+            if not (0 <= nxt[0] < rows and 0 <= nxt[1] < cols) or occ[nxt]:
+                continue
+            ng = g + length * cost[nxt]
+            if ng < best.get(nxt, math.inf):
+                best[nxt] = ng
+                parent[nxt] = cell
+                heapq.heappush(heap, (ng + h(nxt), ng, nxt))
+    if end is None:
+        return None
+    cells = [end]
+    while cells[-1] in parent:
+        cells.append(parent[cells[-1]])
+    cells.reverse()
+    return (np.array(cells, np.float64)[:, ::-1] + 0.5) * MAP_RES_M  # (x, y) in metres

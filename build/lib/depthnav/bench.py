@@ -1,0 +1,195 @@
+"""bench: what the policy costs (FLOPs, latency, memory) and how fast the simulator and trainer run.
+
+Latencies are single-threaded batch-1 medians (p50) and p99 over many calls in one run; the ResNet-18
+comparison is measured in the same run so that the ratio holds on a noisy machine. FLOPs are counted
+by torch.utils.flop_counter (convolutions and matrix products, 2 FLOPs per multiply-add; ReLU, pooling
+and tanh are not counted).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+import torch
+
+from .policy import ActorCritic, DeterministicActor
+from .resnet import ResNet18Actor
+
+
+def latency_ms(fn: Callable[[], Any], calls: int, warmup: int = 20) -> dict[str, float]:
+    for _ in range(warmup):
+        fn()
+    times = np.empty(calls)
+    for i in range(calls):
+        t = time.perf_counter()
+        fn()
+        times[i] = time.perf_counter() - t
+    times *= 1e3
+    return {"p50": float(np.median(times)), "p99": float(np.percentile(times, 99))}
+
+
+def count_flops(model: torch.nn.Module, shape: tuple[int, ...]) -> int:
+    from torch.utils.flop_counter import FlopCounterMode
+
+    with torch.no_grad(), FlopCounterMode(display=False) as counter:
+        model(torch.zeros(1, *shape))
+    return int(counter.get_total_flops())
+
+
+def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], folder: Path, calls: int) -> dict[str, Any]:
+    """Parameters, FLOPs, ONNX file size and batch-1 latency (torch eager, ONNX Runtime fp32 and int8)."""
+    from .deploy import session
+    from .export import export_onnx, quantize
+
+    model.eval()
+    x = torch.zeros(1, *shape)
+    onnx_path = folder / f"{name}.onnx"
+    export_onnx(model, shape, onnx_path)
+    int8_path = folder / f"{name}.int8.onnx"
+    quantize(onnx_path, int8_path)
+    feed = {"obs": np.zeros((1, *shape), np.float32)}
+    fp32, int8 = session(onnx_path), session(int8_path)
+    with torch.no_grad():
+        eager = latency_ms(lambda: model(x), calls)
+    return {
+        "parameters": sum(p.numel() for p in model.parameters()),
+        "flops": count_flops(model, shape),
+        "onnx_file_mb": onnx_path.stat().st_size / 1e6,
+        "int8_file_mb": int8_path.stat().st_size / 1e6,
+        "torch_eager_ms": eager,
+        "onnxruntime_ms": latency_ms(lambda: fp32.run(None, feed), calls),
+        "onnxruntime_int8_ms": latency_ms(lambda: int8.run(None, feed), calls),
+    }
+
+
+DEPLOY_PROBE = """
+import sys, time, numpy as np
+from depthnav.deploy import Navigator
+nav = Navigator.from_export(sys.argv[1])
+frame = (np.random.default_rng(0).random((360, 640)) * 4000 + 300).astype(np.uint16)
+times = []
+for _ in range(int(sys.argv[2])):
+    t = time.perf_counter(); nav.act(frame); times.append(time.perf_counter() - t)
+mods = sorted(m for m in ("torch", "pybullet") if m in sys.modules)
+# VmHWM (peak RSS of this program since exec); ru_maxrss would count the forked parent's pages too
+hwm = [l for l in open("/proc/self/status") if l.startswith("VmHWM")][0].split()[1]
+print(int(hwm) / 1024, np.median(times) * 1e3, np.percentile(times, 99) * 1e3, ",".join(mods) or "-")
+"""
+
+
+def deploy_figures(export_dir: Path, calls: int) -> dict[str, Any]:
+    """Peak RSS of a fresh process that runs only the deploy runtime, and its per-frame latency."""
+    out = subprocess.run([sys.executable, "-c", DEPLOY_PROBE, str(export_dir), str(calls)], capture_output=True,
+                         text=True, check=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
+    rss, p50, p99, mods = out.stdout.split()
+    return {"peak_rss_mb": float(rss), "frame_640x360_ms": {"p50": float(p50), "p99": float(p99)},
+            "heavy_modules_loaded": mods}
+
+
+def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze", "corridor")) -> dict[str, Any]:
+    """Env steps/s (physics + render + pipeline, resets included) on one core, per world and render path."""
+    from dataclasses import replace
+
+    from .config import CameraConfig
+    from .env import DepthNavEnv
+
+    result = {}
+    for world in worlds:
+        for path, n in (("direct", steps), ("native", native_steps)):
+            env = DepthNavEnv(world, replace(CameraConfig(), render=path), train=True)
+            env.reset(seed=0)
+            rng = np.random.default_rng(0)
+            rates = []
+            for _ in range(3):
+                t = time.perf_counter()
+                for _ in range(n):
+                    action = np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32)
+                    if any(env.step(action)[2:4]):
+                        env.reset()
+                rates.append(n / (time.perf_counter() - t))
+            env.close()
+            result[f"{world}_{path}_steps_per_s"] = float(np.median(rates))
+    return result
+
+
+def train_figures(curriculum: Path, rollouts: int) -> dict[str, Any]:
+    """Training throughput with the paper's schedule: collection, 10-epoch update and total steps/s."""
+    from .config import load_run_config
+    from .train import Progress, Trainer, env_spec, stage_seeds
+    from .vecenv import VecEnv
+
+    config = load_run_config(curriculum)
+    with tempfile.TemporaryDirectory() as tmp:
+        trainer = Trainer(config, Path(tmp), Progress(max_steps=None), lambda r: None)
+        stage = config.stages[0]
+        vec = VecEnv(env_spec(config, stage), trainer.workers, config.ppo.envs_per_worker)
+        try:
+            obs = vec.reset(stage_seeds(config, 0, trainer.n_envs))
+            collect, update = [], []
+            for _ in range(rollouts):
+                t0 = time.perf_counter()
+                batch, obs = trainer.collect(vec, obs, stage)
+                t1 = time.perf_counter()
+                trainer.update(batch)
+                t2 = time.perf_counter()
+                collect.append(t1 - t0)
+                update.append(t2 - t1)
+        finally:
+            vec.close()
+    n = config.ppo.rollout_steps
+    c, u = float(np.median(collect)), float(np.median(update))
+    return {"rollout_steps": n, "epochs": config.ppo.epochs, "minibatch": config.ppo.minibatch_size,
+            "workers": trainer.workers, "envs": trainer.n_envs, "update_threads": config.ppo.threads,
+            "collection_steps_per_s": n / c, "update_steps_per_s": n / u, "total_steps_per_s": n / (c + u)}
+
+
+def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, quick: bool,
+              curriculum: Path) -> dict[str, Any]:
+    torch.set_num_threads(threads)
+    calls = 200 if quick else 2000
+    report: dict[str, Any] = {"device": "cpu", "threads": threads, "quick": quick, "torch": str(torch.__version__)}
+    if checkpoint is not None:
+        from .checkpoint import load_policy
+
+        policy, config, _ = load_policy(checkpoint)
+        report["checkpoint"] = str(checkpoint)
+    else:
+        report["checkpoint"] = None  # an untrained network of the same architecture: costs do not depend on weights
+        policy = None
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        if policy is None:
+            from . import checkpoint as ckpt
+            from .config import RunConfig, StageConfig
+
+            config = RunConfig(stages=(StageConfig(name="bench", world="maze", max_steps=1),))
+            policy = ActorCritic(config.network, (1, 27, 64), config.task.v_max, config.task.w_max)
+            checkpoint = folder / "untrained.pt"
+            ckpt.save(checkpoint, ckpt.policy_payload(policy, config))
+        shape = policy.input_shape
+        ours = model_figures("policy", DeterministicActor(policy), shape, folder, calls)
+        resnet = model_figures("resnet18", ResNet18Actor(), shape, folder, max(50, calls // 4))
+        report["policy"], report["resnet18"] = ours, resnet
+        report["speedup_vs_resnet18"] = {k: resnet[k]["p50"] / ours[k]["p50"]
+                                         for k in ("torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms")}
+        from .export import export
+
+        export(checkpoint, folder / "export", frames=4)
+        report["deploy"] = deploy_figures(folder / "export", calls // 2)
+    if sim:
+        report["sim"] = sim_figures(300 if quick else 3000, 5 if quick else 40)
+    if train:
+        report["train"] = train_figures(curriculum, 1 if quick else 3)
+    return report
+
+
+def write_json(report: dict[str, Any], path: Path) -> None:
+    path.write_text(json.dumps(report, indent=2))

@@ -1,0 +1,414 @@
+"""The `depthnav` command line: parse, load config, call the library, print.
+
+This is the only place that turns errors into exit codes: 2 for bad input (one line, no traceback),
+1 for a runtime failure, 130 for Ctrl-C.
+"""
+
+from __future__ import annotations
+
+import functools
+import sys
+from pathlib import Path
+from typing import Annotated, Callable, Optional
+
+import typer
+from rich.console import Console
+
+from .errors import DepthnavError, TrainingDiverged, WorkerFailed
+
+app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
+                  help="Depth-only robot navigation learned by PPO: train, resume, eval, ssim-check, bench, export.")
+console = Console()
+err = Console(stderr=True, soft_wrap=True)  # one error, one line: never wrapped
+
+
+def cli_errors(fn: Callable) -> Callable:
+    """Turn library errors into one line and an exit code."""
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except DepthnavError as exc:
+            err.print(f"error: {exc}", markup=False, highlight=False)
+            raise typer.Exit(2) from None
+        except (TrainingDiverged, WorkerFailed) as exc:
+            err.print(f"training stopped: {exc}; the last good checkpoint is kept", markup=False, highlight=False)
+            raise typer.Exit(1) from None
+        except KeyboardInterrupt:  # outside a training loop (which says more): nothing half-written to keep
+            err.print("interrupted", highlight=False)
+            raise typer.Exit(130) from None
+
+    return wrapper
+
+
+def _training_display():
+    """Two lines, each under 80 columns: stage, steps, elapsed and ETA; then the stage's figures."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+    from rich.text import Text
+
+    class TwoLines(Progress):
+        def get_renderables(self):
+            yield self.make_tasks_table(self.tasks)
+            for task in self.tasks:
+                yield Text("  " + task.fields.get("info", ""), no_wrap=True, overflow="ellipsis")
+
+    return TwoLines(TextColumn("[bold]{task.description}"), BarColumn(bar_width=12),
+                    TextColumn("{task.completed:,}/{task.total:,}"), TimeElapsedColumn(), TextColumn("ETA"),
+                    TimeRemainingColumn(), console=console, disable=not console.is_terminal)
+
+
+def _run_training(run: Callable, run_dir: Path, config_total: int | None) -> None:
+    """Drive a train or resume call with a rich progress display; Ctrl-C keeps the checkpoint."""
+    progress = _training_display()
+    task = progress.add_task("starting", total=config_total, info="")
+
+    def report(r: dict) -> None:
+        progress.update(task, completed=r["step"],
+                        description=f"stage {r['stage_index'] + 1} {r['stage'][:14]}",
+                        info=f"{r['episodes']} episodes  {r['steps_per_s']:.0f} steps/s  return {r['mean_return']:.1f}  "
+                             f"collisions {r['collision_rate']:.0%}")
+        if not console.is_terminal:
+            console.print(f"stage {r['stage']}: step {r['step']}, episodes {r['episodes']}, "
+                          f"{r['steps_per_s']:.0f} steps/s, mean return {r['mean_return']:.2f}, "
+                          f"collision rate {r['collision_rate']:.2f}", highlight=False)
+
+    try:
+        with progress:
+            run(report)
+    except KeyboardInterrupt:
+        err.print(f"interrupted: the run is checkpointed in {run_dir}/checkpoints/latest.pt; "
+                  f"continue with: depthnav resume {run_dir}", highlight=False)
+        raise typer.Exit(130) from None
+    made = [name for name in ("metrics.csv", "summary.json", "checkpoints/") if (run_dir / name).exists()]
+    made += ["learning curves"] if any(run_dir.glob("learning_curve_*.png")) else []
+    console.print(f"run finished: {run_dir} ({', '.join(made)})")
+
+
+def _total_steps(config, max_steps: int | None) -> int | None:
+    budget = [s.max_steps for s in config.stages]
+    total = None if None in budget else sum(budget)
+    if max_steps is not None:
+        total = max_steps if total is None else min(total, max_steps)
+    return total
+
+
+@app.command()
+@cli_errors
+def train(
+    curriculum: Annotated[Path, typer.Argument(help="curriculum YAML (e.g. curricula/paper.yaml)")],
+    run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="run directory (default runs/<curriculum>-seed<N>)")] = None,
+    seed: Annotated[Optional[int], typer.Option(help="run seed (overrides the file's)")] = None,
+    workers: Annotated[Optional[int], typer.Option(help="worker processes (default: the file's, else one per core)")] = None,
+    max_steps: Annotated[Optional[int], typer.Option("--max-steps", help="stop the whole run after this many env steps")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a config key: KEY.PATH=VALUE")] = None,
+    force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
+    init: Annotated[Optional[Path], typer.Option(help="start from this checkpoint's policy weights (same network)")] = None,
+) -> None:
+    """Train a policy through a curriculum's stages with PPO."""
+    from .config import load_run_config
+    from . import train as training
+
+    overrides = list(set_ or []) + ([f"ppo.workers={workers}"] if workers is not None else [])
+    config = load_run_config(curriculum, overrides, seed)
+    if max_steps is not None and max_steps < 1:
+        raise typer.BadParameter("must be >= 1", param_hint="--max-steps")
+    run_dir = run_dir or Path("runs") / f"{curriculum.stem}-seed{config.seed}"
+    _run_training(lambda report: training.start(config, run_dir, max_steps, force, report, init), run_dir,
+                  _total_steps(config, max_steps))
+
+
+@app.command()
+@cli_errors
+def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by depthnav train")]) -> None:
+    """Continue an interrupted run exactly, to the end its train command set."""
+    from . import train as training
+
+    _run_training(lambda report: training.resume(run_dir, report), run_dir, None)
+
+
+@app.command()
+@cli_errors
+def distill(
+    config_path: Annotated[Path, typer.Argument(help="distillation YAML (e.g. curricula/student.yaml)")],
+    run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="output directory (default runs/<file>-seed<N>)")] = None,
+    force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
+    teacher: Annotated[Optional[Path], typer.Option(help="teacher checkpoint (overrides the file's)")] = None,
+) -> None:
+    """DAgger: distil a ranges teacher into the paper's depth CNN; student.pt is the best round on validation."""
+    from dataclasses import replace
+
+    from .distill import distill as run, load_distill_config
+
+    config = load_distill_config(config_path)
+    if teacher is not None:
+        config = replace(config, teacher=str(teacher))
+    run_dir = run_dir or Path("runs") / f"{config_path.stem}-seed{config.seed}"
+
+    def report(row: dict) -> None:
+        console.print(f"round {row['round']}: beta {row['beta']}, {row['frames']:,} frames, loss {row['loss']:.4f}, "
+                      f"validation success {row['val_success']:.0%} collision {row['val_collision']:.0%} "
+                      f"(collect {row['collect_s']} s, fit {row['fit_s']} s, validate {row['val_s']} s)", highlight=False)
+
+    summary = run(config, run_dir, force, report)
+    console.print(f"distilled: {run_dir}/student.pt (best validation success {summary['best_val_success']:.0%})")
+
+
+@app.command("eval")
+@cli_errors
+def eval_(
+    world: Annotated[str, typer.Option(help="world name or YAML path")] = "unseen",
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/paper.pt, else the newest run's best)")] = None,
+    episodes: Annotated[int, typer.Option(min=1, help="episodes (identical spawns for every policy)")] = 50,
+    seed: Annotated[int, typer.Option(help="episode i uses seed + i")] = 10_000,
+    policy: Annotated[str, typer.Option(help="learned | reactive | map")] = "learned",
+    stochastic: Annotated[bool, typer.Option(help="sample actions instead of using the means")] = False,
+    time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
+    json_path: Annotated[Optional[Path], typer.Option("--json", help="write the report as JSON")] = None,
+    plot: Annotated[Optional[Path], typer.Option(help="PNG of every trajectory over the map")] = None,
+    video: Annotated[Optional[Path], typer.Option(help="GIF/MP4 of the first episode: depth input and top-down view")] = None,
+    replay: Annotated[Optional[Path], typer.Option(help="shadow mode: run an export on recorded frames (.npz)")] = None,
+    export_dir: Annotated[Optional[Path], typer.Option("--export", help="export folder for --replay")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task config, e.g. preprocess.inpaint=false")] = None,
+    workers: Annotated[int, typer.Option(min=1, help="processes to spread the episodes over (results identical to 1)")] = 1,
+) -> None:
+    """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
+    if replay is not None:
+        return _replay(replay, export_dir, json_path)
+    from . import evaluate as ev
+    from .checkpoint import load_policy
+    from .worldgen import check_world
+
+    if policy not in ("learned", "reactive", "map"):
+        raise typer.BadParameter(f"expected learned, reactive or map, got '{policy}'", param_hint="--policy")
+    check_world(world)  # unknown world: a clear error before anything runs
+    model, config, source = None, None, None
+    if policy == "learned" or checkpoint is not None:
+        source = checkpoint or ev.default_checkpoint()
+        model, config, _ = load_policy(source)
+    if set_:
+        config = ev.override(config, set_)
+    setup = ev.eval_setup(config, time_limit)
+    controller = ev.make_controller(policy, setup, model, stochastic)
+    recorder = None
+    if video is not None:
+        from .video import EpisodeRecorder
+
+        recorder = EpisodeRecorder()
+    from rich.progress import Progress
+
+    with Progress(console=console, disable=not console.is_terminal) as bar:
+        task = bar.add_task(f"{policy} on {world}", total=episodes)
+        results, timing = ev.evaluate(world, controller, setup, episodes, seed, lambda i: bar.update(task, completed=i),
+                                      recorder.on_step if recorder else None, workers)
+    report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
+                                    "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic,
+                                    "overrides": list(set_ or []), **timing})
+    _print_report(report)
+    if json_path:
+        import json
+
+        json_path.write_text(json.dumps({**report, "per_episode": ev.results_json(results)}, indent=2))
+    if plot:
+        from .plots import trajectories_png
+
+        trajectories_png(world, results, plot, f"{policy} on {world}: {report['success_rate']:.0%} success of {len(results)}")
+    if recorder:
+        recorder.save(video)
+
+
+def _print_report(report: dict) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"{report['policy']} on {report['world']} ({report['episodes']} episodes)")
+    table.add_column("metric")
+    table.add_column("value", justify="right")
+    lo, hi = report["success_ci95"]
+    nav = report["mean_nav_time_s"]
+    rows = [("success rate", f"{report['success_rate']:.1%} (95% CI {lo:.1%}-{hi:.1%})"),
+            ("collision rate", f"{report['collision_rate']:.1%}"),
+            ("collision-free survival", f"{report['survival_rate']:.1%}"),
+            ("collisions by class", ", ".join(f"{k} {v}" for k, v in report["collisions_by_class"].items())),
+            ("timeout rate", f"{report['timeout_rate']:.1%}"),
+            ("mean navigation time (successes)", "n/a" if nav is None else f"{nav:.1f} s"),
+            ("mean path length", f"{report['mean_path_length_m']:.2f} m"),
+            ("mean |angular velocity|", f"{report['mean_abs_angular_velocity']:.3f} rad/s"),
+            ("spin rate", f"{report['spin_rate']:.1%}"),
+            ("decision time p50 / p99", f"{report['decision_ms_p50']:.3f} / {report['decision_ms_p99']:.3f} ms"),
+            ("checkpoint", str(report["checkpoint"]))]
+    for k, v in rows:
+        table.add_row(k, v)
+    console.print(table)
+
+
+def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path]) -> None:
+    """Shadow mode: the exported model on recorded frames, actions and latency per frame."""
+    import numpy as np
+
+    from .deploy import replay
+
+    if export_dir is None:
+        raise typer.BadParameter("--replay needs --export DIR", param_hint="--export")
+    actions, latency = replay(export_dir, frames)
+    console.print(f"{len(actions)} frames through {export_dir}: latency p50 {np.median(latency):.3f} ms, "
+                  f"p99 {np.percentile(latency, 99):.3f} ms (preprocessing + inference)")
+    console.print(f"v: mean {actions[:, 0].mean():.3f} m/s [{actions[:, 0].min():.3f}, {actions[:, 0].max():.3f}]; "
+                  f"w: mean {actions[:, 1].mean():.3f} rad/s [{actions[:, 1].min():.3f}, {actions[:, 1].max():.3f}]")
+    if json_path:
+        import json
+
+        json_path.write_text(json.dumps({"frames": len(actions), "latency_ms": latency.tolist(),
+                                         "actions": actions.tolist()}, indent=2))
+
+
+world_app = typer.Typer(no_args_is_help=True, help="Look at worlds: hand-written ones and the procedural splits.")
+app.add_typer(world_app, name="world")
+
+
+@world_app.command("show")
+@cli_errors
+def world_show(
+    names: Annotated[list[str], typer.Argument(help="world names or YAML paths, or procedural:train|validation|test")],
+    png: Annotated[Path, typer.Option(help="where to write the picture")] = Path("worlds.png"),
+    index: Annotated[Optional[list[int]], typer.Option(help="procedural world indices (default 0)")] = None,
+) -> None:
+    """Draw worlds from above (walls, obstacles, spawn cells blue, goal green, dark and reflective walls)."""
+    from .plots import worlds_png
+    from .worldgen import check_world
+
+    for name in names:
+        check_world(name)
+    worlds_png(names, png, index)
+    console.print(f"wrote {png}")
+
+
+@app.command("ssim-check")
+@cli_errors
+def ssim_check(
+    world: Annotated[str, typer.Option(help="world name or YAML path")] = "corridor",
+    frames: Annotated[int, typer.Option(min=1, help="random poses to render")] = 50,
+    seed: Annotated[int, typer.Option(help="seed of the poses")] = 0,
+    json_path: Annotated[Optional[Path], typer.Option("--json", help="write the figures as JSON")] = None,
+    png: Annotated[Optional[Path], typer.Option(help="PNG of one frame through every pipeline stage")] = None,
+) -> None:
+    """Does downsampled depth keep the scene's structure (SSIM), and may the fast render stand in?"""
+    from rich.table import Table
+
+    from .ssim import ssim_check as run, stages_png
+    from .worlds import load_world_spec
+
+    load_world_spec(world)
+    with console.status(f"rendering {frames} native frames in {world} ..."):
+        report, stages = run(world, frames, seed)
+    table = Table(title=f"SSIM on {world}, {frames} frames (paper: 0.9547 original vs resized)")
+    for col in ("comparison", "mean", "min", "max"):
+        table.add_column(col, justify="right" if col != "comparison" else "left")
+    for key, label in (("resized_vs_native", "resized x0.1 vs native"), ("direct_vs_resized_native", "direct vs resized native")):
+        r = report[key]
+        table.add_row(label, f"{r['mean']:.4f}", f"{r['min']:.4f}", f"{r['max']:.4f}")
+    console.print(table)
+    if json_path:
+        import json
+
+        json_path.write_text(json.dumps(report, indent=2))
+    if png:
+        stages_png(stages, png)
+
+
+@app.command()
+@cli_errors
+def bench(
+    device: Annotated[str, typer.Option(help="cpu (the only device measured here)")] = "cpu",
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default as for eval; else an untrained net)")] = None,
+    threads: Annotated[int, typer.Option(min=1, help="torch / ONNX Runtime threads for the latency figures")] = 1,
+    json_path: Annotated[Optional[Path], typer.Option("--json", help="write every figure as JSON")] = None,
+    sim: Annotated[bool, typer.Option("--sim", help="also: env steps/s per render path")] = False,
+    train: Annotated[bool, typer.Option("--train", help="also: training steps/s (collection, update, total)")] = False,
+    quick: Annotated[bool, typer.Option(help="few iterations (for tests); figures are rough")] = False,
+    curriculum: Annotated[Path, typer.Option(help="schedule for --train")] = Path("curricula/paper.yaml"),
+) -> None:
+    """What the policy costs (FLOPs, latency, memory) and how fast the simulator and trainer run."""
+    from .bench import run_bench, write_json
+    from .errors import CheckpointError
+    from .evaluate import default_checkpoint
+
+    if device != "cpu":
+        raise typer.BadParameter(f"only cpu is supported here, got '{device}'", param_hint="--device")
+    if checkpoint is None:
+        try:
+            checkpoint = default_checkpoint()
+        except CheckpointError:
+            checkpoint = None
+    with console.status("benchmarking: model latencies, ResNet-18, deploy process"
+                        + (", simulator" if sim else "") + (", trainer" if train else "") + " ..."):
+        report = run_bench(checkpoint, threads, sim, train, quick, curriculum)
+    _print_bench(report)
+    if json_path:
+        write_json(report, json_path)
+
+
+def _print_bench(r: dict) -> None:
+    from rich.table import Table
+
+    table = Table(title=f"bench (cpu, {r['threads']} thread(s), batch 1){' [quick]' if r['quick'] else ''}")
+    for col in ("figure", "our CNN", "ResNet-18", "ratio"):
+        table.add_column(col, justify="right" if col != "figure" else "left")
+    ours, res = r["policy"], r["resnet18"]
+    table.add_row("parameters", f"{ours['parameters']:,}", f"{res['parameters']:,}", f"{res['parameters'] / ours['parameters']:.1f}x")
+    table.add_row("FLOPs / inference", f"{ours['flops'] / 1e6:.2f} M", f"{res['flops'] / 1e6:.1f} M", f"{res['flops'] / ours['flops']:.0f}x")
+    table.add_row("ONNX file", f"{ours['onnx_file_mb']:.2f} MB", f"{res['onnx_file_mb']:.1f} MB", "")
+    for key, label in (("torch_eager_ms", "torch eager"), ("onnxruntime_ms", "ONNX Runtime"), ("onnxruntime_int8_ms", "ONNX int8")):
+        table.add_row(f"{label} p50 / p99 (ms)", f"{ours[key]['p50']:.4f} / {ours[key]['p99']:.4f}",
+                      f"{res[key]['p50']:.3f} / {res[key]['p99']:.3f}", f"{r['speedup_vs_resnet18'][key]:.1f}x")
+    d = r["deploy"]
+    table.add_row("deploy process peak RSS", f"{d['peak_rss_mb']:.0f} MB", "", "")
+    table.add_row("deploy 640x360 frame p50 / p99", f"{d['frame_640x360_ms']['p50']:.3f} / {d['frame_640x360_ms']['p99']:.3f} ms", "", "")
+    console.print(table)
+    if "sim" in r:
+        s = r["sim"]
+        console.print("sim (one core, steps/s): " + ", ".join(
+            f"{k.removesuffix('_steps_per_s').replace('_', ' ')} {v:.0f}" for k, v in s.items()))
+    if "train" in r:
+        t = r["train"]
+        console.print(f"train ({t['workers']} workers x {t['envs'] // t['workers']} envs, rollout {t['rollout_steps']}, "
+                      f"{t['epochs']} epochs): total {t['total_steps_per_s']:.0f} steps/s, collection "
+                      f"{t['collection_steps_per_s']:.0f}, update {t['update_steps_per_s']:.0f}")
+
+
+@app.command()
+@cli_errors
+def export(
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default as for eval)")] = None,
+    out: Annotated[Path, typer.Option(help="export folder")] = Path("export"),
+    format_: Annotated[str, typer.Option("--format", help="onnx | torchscript")] = "onnx",
+    int8: Annotated[bool, typer.Option(help="also write a dynamic-int8 quantized ONNX model")] = True,
+    force: Annotated[bool, typer.Option(help="replace an existing export in --out")] = False,
+) -> None:
+    """Export the deterministic actor with a deployment contract, and check parity against torch."""
+    from .evaluate import default_checkpoint
+    from .export import ParityError, export as run
+
+    if format_ not in ("onnx", "torchscript"):
+        raise typer.BadParameter(f"expected onnx or torchscript, got '{format_}'", param_hint="--format")
+    source = checkpoint or default_checkpoint()
+    try:
+        with console.status(f"exporting {source}: recording frames, ONNX, parity check ..."):
+            contract = run(source, out, format_, force, int8)
+    except ParityError as exc:
+        err.print(f"export failed parity: {exc}", highlight=False)
+        raise typer.Exit(1) from None
+    console.print(f"exported {source} -> {out}/{contract['model']['file']} (contract.json, frames.npz)")
+    if "parity" in contract:
+        console.print(f"parity on {contract['parity']['frames']} recorded frames: max |torch - onnx| = "
+                      f"{contract['parity']['max_abs_diff']:.2e} (tolerance {contract['parity']['tolerance']:.0e})")
+    if "quantized" in contract:
+        console.print(f"int8 model: {contract['quantized']['file']}, max |torch - int8| = "
+                      f"{contract['quantized']['max_abs_diff']:.2e}")
+
+
+def main() -> None:  # pragma: no cover
+    app()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

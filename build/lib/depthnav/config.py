@@ -1,0 +1,334 @@
+"""Run configuration: frozen dataclasses loaded strictly from one curriculum YAML file.
+
+Defaults are the paper's (../shared/PAPER.md) unless a comment says why not.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Literal, Optional
+
+from .errors import ConfigError
+from .strictyaml import apply_overrides, build, check, load_yaml
+
+FAMILIES = ("loop", "route", "rooms", "hall")  # procedural world layouts (worldgen.py)
+V_MAX = 0.22  # TurtleBot3 Burger limits (m/s, rad/s): the robot cannot go beyond these
+W_MAX = 0.5
+
+
+@dataclass(frozen=True)
+class ArtefactConfig:
+    """Simulated D455 sensor artefacts; each one switchable, all on by default."""
+
+    range_holes: bool = True  # 0 = no data below min_range_m and beyond max_range_m
+    edge_dropout: bool = True  # holes in a band along depth discontinuities
+    edge_jump_m: float = 0.25  # a neighbour difference above this is a depth edge
+    edge_band_px: int = 3  # band width at 640 px; at lower resolutions an edge pixel drops with prob band*scale
+    surface_holes: bool = True  # holes on surfaces a world marks dark or reflective
+    surface_hole_prob: float = 0.85
+    noise: bool = True
+    # sigma(d) = noise_coeff * d^2 (stereo error grows with the square of range): 1.6% at 4 m, D455 spec < 2%.
+    noise_coeff: float = 0.004
+
+    def __post_init__(self) -> None:
+        check(self.edge_jump_m > 0, "edge_jump_m", f"must be > 0, got {self.edge_jump_m}")
+        check(self.edge_band_px >= 0, "edge_band_px", f"must be >= 0, got {self.edge_band_px}")
+        check(0 <= self.surface_hole_prob <= 1, "surface_hole_prob", f"must be in [0, 1], got {self.surface_hole_prob}")
+        check(0 <= self.noise_coeff < 0.1, "noise_coeff", f"must be in [0, 0.1), got {self.noise_coeff}")
+
+
+@dataclass(frozen=True)
+class RandomizeConfig:
+    """Per-episode sensor and mount randomization in training (eval uses the nominal sensor): each value is
+    the half-width of a uniform draw around the camera's own setting; 0 (the default) keeps it fixed."""
+
+    tilt_deg: float = 0.0  # e.g. 2: tilt in [tilt - 2, tilt + 2] deg
+    mount_height_m: float = 0.0  # e.g. 0.01
+    hfov_deg: float = 0.0  # e.g. 2
+    surface_hole_prob: float = 0.0  # e.g. 0.1: the dark/reflective hole rate, clipped to [0, 1]
+    noise_scale: float = 0.0  # e.g. 0.5: noise_coeff times a factor in [0.5, 1.5]
+
+    def __post_init__(self) -> None:
+        for name, top in (("tilt_deg", 10), ("mount_height_m", 0.05), ("hfov_deg", 10), ("surface_hole_prob", 1),
+                          ("noise_scale", 1)):
+            check(0 <= getattr(self, name) <= top, name, f"must be in [0, {top}], got {getattr(self, name)}")
+
+    @property
+    def active(self) -> bool:
+        return any(getattr(self, name) > 0 for name in self.__dataclass_fields__)
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """Pinhole model of the RealSense D455 depth stream, mounted on top of the robot."""
+
+    hfov_deg: float = 87.0
+    width: int = 640  # native resolution
+    height: int = 360
+    render: Literal["direct", "native"] = "direct"  # direct: render at the pipeline's size (fast)
+    mount_height_m: float = 0.20  # just above the Burger's 0.192 m top plate
+    mount_forward_m: float = 0.06  # near the front edge (the body is 0.138 m long)
+    tilt_deg: float = 10.0  # pitched down: low bricks stay in view down to ~0.2 m (at 0 deg they vanish inside 0.375 m)
+    min_range_m: float = 0.2  # nearer reads 0 (the real D455 needs ~0.4 m; 0.2 m keeps the paper's rule alive)
+    max_range_m: float = 6.0  # D455 ideal range ends ~6 m
+    gray_max_m: float = 7.3  # grayscale = round(255 * depth / 7.3): value 7 <=> ~0.2 m, the paper's collision rule
+    near_clip_m: float = 0.02
+    far_clip_m: float = 12.0
+    artefacts: ArtefactConfig = field(default_factory=ArtefactConfig)
+    randomize: RandomizeConfig = field(default_factory=RandomizeConfig)
+
+    def __post_init__(self) -> None:
+        check(0 < self.hfov_deg < 170, "hfov_deg", f"must be in (0, 170) degrees, got {self.hfov_deg}")
+        check(self.width >= 8 and self.height >= 8, "width", f"image must be at least 8x8, got {self.width}x{self.height}")
+        check(0 < self.mount_height_m < 2, "mount_height_m", f"must be in (0, 2) m, got {self.mount_height_m}")
+        check(0 < self.min_range_m < self.max_range_m, "min_range_m", "must be > 0 and below max_range_m")
+        check(self.max_range_m <= self.gray_max_m, "max_range_m", f"must be <= gray_max_m ({self.gray_max_m})")
+        check(0 < self.near_clip_m < self.min_range_m, "near_clip_m", "must be > 0 and below min_range_m")
+        check(self.far_clip_m > self.max_range_m, "far_clip_m", "must be beyond max_range_m")
+
+    @property
+    def vfov_deg(self) -> float:
+        """Vertical FOV of the pinhole (PyBullet's projection takes this one): 56.2 deg for 87 deg at 16:9."""
+        half = math.atan(math.tan(math.radians(self.hfov_deg) / 2) * self.height / self.width)
+        return math.degrees(2 * half)
+
+
+@dataclass(frozen=True)
+class PreprocessConfig:
+    """The paper's pipeline, in its order; every step can be switched off (Table 2 ablation)."""
+
+    resize: bool = True
+    scale: float = 0.1  # 640x360 -> 64x36 with cv2.INTER_AREA
+    crop: bool = True
+    keep_rows: int = 27  # keep the upper 27 of 36 rows: the lower rows see only the flat floor
+    inpaint: bool = True
+    inpaint_radius: float = 3.0
+    noise: bool = True  # training only
+    noise_std: float = 15.0  # on the 0-255 scale
+    normalize: bool = True
+    mean: float = 0.5
+    std: float = 0.5
+
+    def __post_init__(self) -> None:
+        check(0 < self.scale <= 1, "scale", f"must be in (0, 1], got {self.scale}")
+        check(self.keep_rows >= 4, "keep_rows", f"must be >= 4, got {self.keep_rows}")
+        check(self.inpaint_radius > 0, "inpaint_radius", f"must be > 0, got {self.inpaint_radius}")
+        check(self.noise_std >= 0, "noise_std", f"must be >= 0, got {self.noise_std}")
+        check(self.std > 0, "std", f"must be > 0, got {self.std}")
+
+
+@dataclass(frozen=True)
+class TaskConfig:
+    """Reward, collision and episode limits."""
+
+    collision_penalty: float = -100.0
+    max_episode_steps: int = 15_000
+    control_hz: float = 10.0
+    v_max: float = V_MAX
+    w_max: float = W_MAX
+    depth_rule: bool = True  # the paper's collision rule, on the artefact-free frame
+    depth_rule_value: int = 7  # grayscale value counted as "touching"
+    depth_rule_fraction: float = 0.05
+    action_latency_steps: int = 0  # 1: each command takes effect one control step late (as over a busy link)
+
+    def __post_init__(self) -> None:
+        check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")
+        check(self.collision_penalty <= 0, "collision_penalty", f"must be <= 0, got {self.collision_penalty}")
+        check(self.max_episode_steps >= 1, "max_episode_steps", f"must be >= 1, got {self.max_episode_steps}")
+        check(0 < self.control_hz <= 100, "control_hz", f"must be in (0, 100], got {self.control_hz}")
+        check(0 < self.v_max <= V_MAX, "v_max", f"must be in (0, {V_MAX}] m/s (the robot's range), got {self.v_max}")
+        check(0 < self.w_max <= W_MAX, "w_max", f"must be in (0, {W_MAX}] rad/s (the robot's range), got {self.w_max}")
+        check(0 < self.depth_rule_fraction < 1, "depth_rule_fraction", "must be in (0, 1)")
+
+
+@dataclass(frozen=True)
+class ObservationConfig:
+    """What the policy sees: the depth pipeline's image (the paper), or privileged 2-D ranges (a teacher)."""
+
+    kind: Literal["depth", "ranges"] = "depth"
+    rays: int = 33  # ranges: rays over fov_deg, from the camera mount
+    fov_deg: float = 87.0  # the camera's horizontal field: the teacher sees only what the camera sees
+    max_range_m: float = 4.0
+    last_action: bool = True  # ranges: append the previous (v, w), scaled to [0, 1] x [-1, 1]
+
+    def __post_init__(self) -> None:
+        check(self.rays >= 2, "rays", f"must be >= 2, got {self.rays}")
+        check(0 < self.fov_deg <= 360, "fov_deg", f"must be in (0, 360] degrees, got {self.fov_deg}")
+        check(0.5 <= self.max_range_m <= 12, "max_range_m", f"must be in [0.5, 12] m, got {self.max_range_m}")
+
+
+@dataclass(frozen=True)
+class PPOConfig:
+    """PPO hyperparameters; defaults are the paper's Table 1."""
+
+    gamma: float = 0.99
+    gae_lambda: float = 0.95
+    clip: float = 0.2
+    epochs: int = 10
+    rollout_steps: int = 4096  # summed over all envs
+    minibatch_size: int = 256
+    policy_lr: float = 1e-5
+    value_lr: float = 3e-3
+    max_grad_norm: float = 0.4
+    entropy_coef: float = 0.0
+    adam_eps: float = 1e-5
+    workers: int = 0  # worker processes; 0 = one per CPU core (resolved and saved when a run starts)
+    envs_per_worker: int = 4  # more envs per step batch the policy's inference (a batch of 8 costs what 2 do)
+    threads: int = 2  # torch threads for the update (fixed, since exact resume needs the same count)
+
+    def __post_init__(self) -> None:
+        check(0 < self.gamma <= 1, "gamma", f"must be in (0, 1], got {self.gamma}")
+        check(0 <= self.gae_lambda <= 1, "gae_lambda", f"must be in [0, 1], got {self.gae_lambda}")
+        check(0 < self.clip < 1, "clip", f"must be in (0, 1), got {self.clip}")
+        check(self.epochs >= 1, "epochs", f"must be >= 1, got {self.epochs}")
+        check(self.rollout_steps >= 2, "rollout_steps", f"must be >= 2, got {self.rollout_steps}")
+        check(1 <= self.minibatch_size <= self.rollout_steps, "minibatch_size", "must be in [1, rollout_steps]")
+        check(self.policy_lr > 0, "policy_lr", f"must be > 0, got {self.policy_lr}")
+        check(self.value_lr > 0, "value_lr", f"must be > 0, got {self.value_lr}")
+        check(self.max_grad_norm > 0, "max_grad_norm", f"must be > 0, got {self.max_grad_norm}")
+        check(self.entropy_coef >= 0, "entropy_coef", f"must be >= 0, got {self.entropy_coef}")
+        check(self.workers >= 0, "workers", f"must be >= 0, got {self.workers}")
+        check(self.envs_per_worker >= 1, "envs_per_worker", f"must be >= 1, got {self.envs_per_worker}")
+        check(self.threads >= 1, "threads", f"must be >= 1, got {self.threads}")
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    """The paper's 2-conv CNN; kernel sizes and channels are ours (see policy.py)."""
+
+    conv1_channels: int = 8
+    conv1_kernel: int = 5
+    conv1_stride: int = 2
+    conv2_channels: int = 16
+    conv2_kernel: int = 3
+    fc1: int = 512
+    fc2: int = 256
+    init_std: float = 0.6  # initial std of the pre-squash Gaussians
+
+    def __post_init__(self) -> None:
+        for name in ("conv1_channels", "conv1_kernel", "conv1_stride", "conv2_channels", "conv2_kernel", "fc1", "fc2"):
+            check(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+        check(self.init_std > 0, "init_std", f"must be > 0, got {self.init_std}")
+
+
+@dataclass(frozen=True)
+class TargetConfig:
+    """Stop a stage early once the rolling metric over `window` episodes reaches threshold.
+
+    ``validation_success``: every `every_updates` updates the policy drives `episodes` deterministic
+    episodes of `world` (the validation split, never a test world); the stage ends when the success
+    rate reaches threshold, and the best such policy is kept as best_validation.pt.
+    """
+
+    metric: Literal["collision_free_rate", "mean_return", "validation_success"]
+    threshold: float
+    window: int = 100
+    world: str = "procedural:validation"
+    episodes: int = 20
+    every_updates: int = 10
+    time_limit_s: float = 120.0
+
+    def __post_init__(self) -> None:
+        check(self.window >= 1, "window", f"must be >= 1, got {self.window}")
+        check(self.episodes >= 1 and self.every_updates >= 1, "episodes", "episodes and every_updates must be >= 1")
+        check(not self.world.startswith("procedural:") or self.world == "procedural:validation", "world",
+              f"a stage may be gated on the validation split only (procedural:validation), got '{self.world}'")
+
+
+@dataclass(frozen=True)
+class GeneratorConfig:
+    """Parameters of the procedural world generator (worldgen.py), a curriculum stage's `generator:` key."""
+
+    families: tuple[str, ...] = FAMILIES
+    width_m: tuple[float, float] = (0.8, 2.4)
+    narrow_prob: float = 0.3
+    narrow_width_m: tuple[float, float] = (0.6, 0.8)
+    size_m: tuple[float, float] = (6.0, 13.0)  # extent of the layout, each side
+    obstacles_per_10m2: float = 1.2
+    dark_wall_rate: float = 0.08  # share of wall face cells in dark runs
+    reflective_wall_rate: float = 0.06
+    dark_obstacle_rate: float = 0.1
+    reflective_obstacle_rate: float = 0.05
+    every_episodes: int = 1  # train split: a new world every K episodes
+
+    def __post_init__(self) -> None:
+        check(len(self.families) >= 1, "families", f"needs at least one of {', '.join(FAMILIES)}")
+        bad = [f for f in self.families if f not in FAMILIES]
+        check(not bad, "families", f"unknown {bad} (known: {', '.join(FAMILIES)})")
+        for name, lo_min, hi_max in (("width_m", 0.6, 4.0), ("narrow_width_m", 0.6, 1.2), ("size_m", 4.0, 30.0)):
+            lo, hi = getattr(self, name)
+            check(lo_min <= lo <= hi <= hi_max, name, f"must be [lo, hi] with {lo_min} <= lo <= hi <= {hi_max}, got {[lo, hi]}")
+        check(self.width_m[0] >= self.narrow_width_m[0], "width_m", "must start at or above narrow_width_m")
+        check(0 <= self.obstacles_per_10m2 <= 6, "obstacles_per_10m2", f"must be in [0, 6], got {self.obstacles_per_10m2}")
+        for name in ("narrow_prob", "dark_wall_rate", "reflective_wall_rate", "dark_obstacle_rate",
+                     "reflective_obstacle_rate"):
+            check(0 <= getattr(self, name) <= 1, name, f"must be in [0, 1], got {getattr(self, name)}")
+        check(self.dark_obstacle_rate + self.reflective_obstacle_rate <= 1, "dark_obstacle_rate",
+              "dark_obstacle_rate + reflective_obstacle_rate must be <= 1")
+        check(self.every_episodes >= 1, "every_episodes", f"must be >= 1, got {self.every_episodes}")
+
+
+@dataclass(frozen=True)
+class StageConfig:
+    """One curriculum stage: a world and its stop criteria (whichever comes first)."""
+
+    name: str
+    world: str
+    max_episodes: Optional[int] = None
+    max_steps: Optional[int] = None
+    target: Optional[TargetConfig] = None
+    max_episode_steps: Optional[int] = None  # overrides task.max_episode_steps in this stage
+    generator: Optional[GeneratorConfig] = None  # world procedural:<split>: the generator's parameters (default if unset)
+
+    def __post_init__(self) -> None:
+        check(self.max_episodes is not None or self.max_steps is not None, "max_steps",
+              "a stage needs max_episodes or max_steps")
+        check(self.max_episodes is None or self.max_episodes >= 1, "max_episodes", "must be >= 1")
+        check(self.max_steps is None or self.max_steps >= 1, "max_steps", "must be >= 1")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything one training run needs."""
+
+    stages: tuple[StageConfig, ...]
+    seed: int = 0
+    ppo: PPOConfig = field(default_factory=PPOConfig)
+    network: NetworkConfig = field(default_factory=NetworkConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
+    task: TaskConfig = field(default_factory=TaskConfig)
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+
+    def __post_init__(self) -> None:
+        check(len(self.stages) >= 1, "stages", "needs at least one stage")
+        rows = round(self.camera.height * (self.preprocess.scale if self.preprocess.resize else 1))
+        check(not self.preprocess.crop or self.preprocess.keep_rows < rows, "preprocess.keep_rows",
+              f"must be < {rows} (the resized image height), got {self.preprocess.keep_rows}")
+
+
+def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> RunConfig:
+    """Load a curriculum file, apply --set KEY=VALUE overrides and check every world exists."""
+    from .data import shipped
+    from .worldgen import split_of  # late imports: both import config
+    from .worlds import resolve_world
+
+    path = shipped(path, "curricula")
+    data = load_yaml(path)
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping at the top level")
+    apply_overrides(data, overrides or [], str(path))
+    config = build(RunConfig, data, path)
+    if seed is not None:
+        config = replace(config, seed=seed)
+    for i, stage in enumerate(config.stages):
+        try:
+            if split_of(stage.world) is None:
+                resolve_world(stage.world)
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: stages[{i}].world: {exc}") from None
+    return config

@@ -1,0 +1,116 @@
+"""The robot-side runtime: an exported model and its contract, with numpy, OpenCV and ONNX Runtime only.
+
+No torch, no pybullet (a test imports this module in a clean subprocess to prove it). A frame goes
+through the very same preprocessing code as in training (depthnav.preprocess), with the parameters
+the contract stores, then the ONNX actor returns (v, w) already inside the robot's limits.
+
+    nav = Navigator.from_export("export/")
+    v, w = nav.act(depth_frame_uint16_mm)   # e.g. a RealSense D455 frame, 0 = no data
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import onnxruntime as ort
+
+from .errors import FrameError, RunDirError
+from .preprocess import Pipeline, PipelineParams
+
+CONTRACT = "contract.json"
+CONTRACT_SCHEMA = "depthnav.export"
+CONTRACT_VERSION = 1
+
+
+def read_contract(folder: Path) -> dict[str, Any]:
+    """The export's contract; a missing or foreign one is a RunDirError naming the file."""
+    path = Path(folder) / CONTRACT
+    if not path.is_file():
+        raise RunDirError(f"{path}: no export contract here (make one with `depthnav export`)")
+    try:
+        contract = json.loads(path.read_text())
+    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+        raise RunDirError(f"{path}: not a depthnav contract (invalid JSON: {exc.msg if hasattr(exc, 'msg') else exc})") from None
+    if not isinstance(contract, dict) or contract.get("schema") != CONTRACT_SCHEMA:
+        raise RunDirError(f"{path}: foreign contract (no '{CONTRACT_SCHEMA}' schema)")
+    if contract.get("version") != CONTRACT_VERSION:
+        raise RunDirError(f"{path}: contract version {contract.get('version')}, this runtime reads {CONTRACT_VERSION}")
+    return contract
+
+
+def session(model: Path, threads: int = 1) -> ort.InferenceSession:
+    options = ort.SessionOptions()
+    options.intra_op_num_threads = threads
+    options.inter_op_num_threads = 1
+    options.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
+    return ort.InferenceSession(str(model), options, providers=["CPUExecutionProvider"])
+
+
+class Navigator:
+    """Raw depth frame in, (v, w) out."""
+
+    def __init__(self, contract: dict[str, Any], folder: Path, quantized: bool = False, threads: int = 1):
+        self.contract = contract
+        stored = contract["preprocessing"]
+        self.pipeline = Pipeline(PipelineParams(**{f.name: tuple(stored[f.name]) if isinstance(stored[f.name], list)
+                                                   else stored[f.name] for f in dataclasses.fields(PipelineParams)}))
+        name = contract["quantized"]["file"] if quantized else contract["model"]["file"]
+        self.session = session(Path(folder) / name, threads)
+        self.input_name = contract["model"]["input"]
+        self.depth_scale_m = contract["sensor"]["depth_units_m"]
+        self.aspect = contract["camera"]["width"] / contract["camera"]["height"]
+        limits = contract["limits"]
+        self.low = np.array([0.0, -limits["w_max"]], np.float32)
+        self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
+
+    @classmethod
+    def from_export(cls, folder: str | Path, quantized: bool = False, threads: int = 1) -> "Navigator":
+        return cls(read_contract(Path(folder)), Path(folder), quantized, threads)
+
+    def observe(self, frame: np.ndarray) -> np.ndarray:
+        """Check a raw frame and preprocess it into the model's input (1 x 1 x 27 x 64)."""
+        if not isinstance(frame, np.ndarray) or frame.ndim != 2:
+            raise FrameError(f"expected a 2-D depth frame (H x W), got shape {getattr(frame, 'shape', None)}")
+        if frame.dtype != np.uint16:
+            raise FrameError(f"expected uint16 depth in millimetres (as a RealSense gives it), got {frame.dtype}")
+        h, w = frame.shape
+        if abs(w / h - self.aspect) > 0.02 * self.aspect:
+            raise FrameError(f"frame {w}x{h} does not have the contract's aspect {self.aspect:.3f} (640x360 family)")
+        if not frame.any():
+            raise FrameError("frame is all holes (no depth data): refusing to produce a command")
+        depth_m = frame.astype(np.float32) * np.float32(self.depth_scale_m)
+        return self.pipeline(depth_m)[None].astype(np.float32)
+
+    def act(self, frame: np.ndarray) -> tuple[float, float]:
+        """(v m/s, w rad/s) for one raw frame."""
+        out = self.session.run(None, {self.input_name: self.observe(frame)})[0][0]
+        v, w = np.clip(out, self.low, self.high)
+        return float(v), float(w)
+
+
+def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:
+    """Shadow mode: the export on recorded frames; returns actions (N x 2) and latency per frame (ms)."""
+    import time
+
+    if not Path(frames_file).is_file():
+        raise RunDirError(f"{frames_file}: no such replay file")
+    try:
+        data = np.load(frames_file)
+    except Exception as exc:  # numpy raises several types for non-npz input
+        raise RunDirError(f"{frames_file}: not a .npz file ({type(exc).__name__})") from None
+    if "frames" not in data:
+        raise RunDirError(f"{frames_file}: no 'frames' array (expected N x H x W uint16 millimetres)")
+    frames = data["frames"]
+    if frames.ndim != 3 or len(frames) == 0:
+        raise RunDirError(f"{frames_file}: 'frames' must be N x H x W with N >= 1, got shape {frames.shape}")
+    nav = Navigator.from_export(folder)
+    actions, latency = [], []
+    for frame in frames:
+        t = time.perf_counter()
+        actions.append(nav.act(frame))
+        latency.append((time.perf_counter() - t) * 1e3)
+    return np.array(actions, np.float32), np.array(latency)

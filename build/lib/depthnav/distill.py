@@ -1,0 +1,272 @@
+"""DAgger: distil the privileged ranges teacher into the paper's depth CNN (issue 10, step 2).
+
+Each round, worker processes drive the depth env with a mixture of teacher and student (each step the
+teacher's action with probability beta, else the student's), and label every frame the student saw
+with the teacher's deterministic action on the same state (Ross et al. 2011; Learning by Cheating,
+Chen et al. 2019). The student (the paper's actor CNN on exactly the deploy pipeline's input) is then
+trained by supervised regression on the aggregate of all rounds: MSE between its squashed mean action
+and the teacher's, each scaled to [0, 1] x [-1, 1], plus a small pull of its std toward `student_std`
+so PPO fine-tuning starts with sane exploration. After each round the student is evaluated on the
+validation split; the best round's student is `student.pt` (chosen on validation only).
+
+The student file is an ordinary policy checkpoint (the paper's network, the depth observation), so
+`eval`, `export` and `train --init` (PPO fine-tuning) take it as they take any policy.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import multiprocessing as mp
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+import torch
+import yaml
+
+from . import checkpoint as ckpt
+from .config import (CameraConfig, GeneratorConfig, NetworkConfig, ObservationConfig, PreprocessConfig, RunConfig,
+                     StageConfig, TaskConfig)
+from .errors import CheckpointError, ConfigError, RunDirError
+from .policy import ActorCritic
+from .strictyaml import build, check, load_yaml, to_dict
+
+
+@dataclass(frozen=True)
+class DistillConfig:
+    teacher: str  # a checkpoint trained with observation.kind: ranges
+    worlds: tuple[str, ...] = ("maze", "corridor", "procedural:train")  # each worker cycles these per episode
+    rounds: int = 6
+    frames_per_round: int = 40_000
+    beta: tuple[float, ...] = (1.0, 0.5, 0.25, 0.12, 0.06, 0.0)  # teacher share per round (last value repeats)
+    epochs: int = 3  # passes over the aggregate per round
+    lr: float = 1e-3
+    batch_size: int = 256
+    student_std: float = 0.3  # target std of the pre-squash Gaussians (for PPO fine-tuning)
+    episode_steps: int = 1000  # cap of a collection episode
+    validation_world: str = "procedural:validation"
+    validation_episodes: int = 30
+    validation_time_s: float = 180.0
+    workers: int = 2
+    threads: int = 2
+    seed: int = 0
+    network: NetworkConfig = field(default_factory=NetworkConfig)
+    camera: CameraConfig = field(default_factory=CameraConfig)
+    preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
+    task: TaskConfig = field(default_factory=TaskConfig)
+    generator: Optional[GeneratorConfig] = None
+
+    def __post_init__(self) -> None:
+        check(self.rounds >= 1, "rounds", f"must be >= 1, got {self.rounds}")
+        check(self.frames_per_round >= 100, "frames_per_round", f"must be >= 100, got {self.frames_per_round}")
+        check(len(self.beta) >= 1 and all(0 <= b <= 1 for b in self.beta), "beta", "must be a list of values in [0, 1]")
+        check(len(self.worlds) >= 1, "worlds", "needs at least one world")
+        for name in ("epochs", "batch_size", "workers", "threads", "episode_steps", "validation_episodes"):
+            check(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
+        check(self.lr > 0 and self.student_std > 0, "lr", "lr and student_std must be > 0")
+
+    def student_run_config(self) -> RunConfig:
+        """The RunConfig stored in the student's checkpoint: depth observation, the paper's network."""
+        stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
+                            generator=self.generator)
+        return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera,
+                         preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps))
+
+
+def load_distill_config(path: Path) -> DistillConfig:
+    from .data import shipped
+    from .worldgen import check_world
+
+    path = shipped(path, "curricula")
+    config = build(DistillConfig, load_yaml(path), path)
+    config = replace(config, teacher=str(shipped(Path(config.teacher), "checkpoints")))
+    for i, world in enumerate(config.worlds):
+        try:
+            check_world(world)
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: worlds[{i}]: {exc}") from None
+    return config
+
+
+def normalized(actions: torch.Tensor, task: TaskConfig) -> torch.Tensor:
+    return actions / torch.tensor([task.v_max, task.w_max])
+
+
+@torch.no_grad()
+def mean_action(policy: ActorCritic, obs: np.ndarray) -> np.ndarray:
+    """The deterministic (v, w) of one observation, without the critic's pass."""
+    return policy.squash(policy.distribution(torch.from_numpy(obs[None])).mean)[0].numpy()
+
+
+# -- collection (worker processes) ----------------------------------------------------------------------
+def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
+    """One worker's share of a round: frames (float16) the student saw and the teacher's actions on them."""
+    config, teacher_file, student_state, beta, seed, frames = args
+    torch.set_num_threads(1)
+    teacher, tconfig = ckpt.policy_from(teacher_file, Path(config.teacher))
+    student = ActorCritic(config.network, student_state["shape"], config.task.v_max, config.task.w_max)
+    student.load_state_dict(student_state["weights"])
+    student.eval()
+    rng = np.random.default_rng(seed)
+    envs = [_env(config, world, tconfig.observation, train=True) for world in config.worlds]
+    obs_out = np.zeros((frames, *student.input_shape), np.float16)
+    act_out = np.zeros((frames, 2), np.float32)
+    stats = {"episodes": 0, "collisions": 0, "teacher_steps": 0}
+    n, episode = 0, 0
+    while n < frames:
+        env = envs[episode % len(envs)]
+        obs, _ = env.reset(seed=int(rng.integers(2**31)))
+        episode += 1
+        for _ in range(config.episode_steps):
+            label, mine = mean_action(teacher, env.privileged_obs()), mean_action(student, obs)
+            obs_out[n], act_out[n] = obs, label
+            n += 1
+            use_teacher = rng.random() < beta
+            stats["teacher_steps"] += int(use_teacher)
+            obs, _, terminated, truncated, _ = env.step(label if use_teacher else mine)
+            if terminated or truncated or n >= frames:
+                stats["collisions"] += int(terminated)
+                break
+        stats["episodes"] += 1
+    for env in envs:
+        env.close()
+    return obs_out, act_out, stats
+
+
+def _env(config: DistillConfig, world: str, teacher_obs: ObservationConfig, train: bool):
+    from .env import DepthNavEnv
+
+    task = replace(config.task, max_episode_steps=config.episode_steps)
+    # the depth env also carries the teacher's range sensor (privileged_obs) with the teacher's settings
+    return DepthNavEnv(world, config.camera, config.preprocess, task, train=train,
+                       observation=replace(teacher_obs, kind="depth"), generator=config.generator)
+
+
+def _validate(args: tuple) -> list[dict]:
+    """Evaluate the student on a slice of the validation episodes (deterministic, identical for every round)."""
+    config, student_state, seeds = args
+    from .evaluate import LearnedController, EvalSetup, run_episode
+
+    torch.set_num_threads(1)
+    student = ActorCritic(config.network, student_state["shape"], config.task.v_max, config.task.w_max)
+    student.load_state_dict(student_state["weights"])
+    student.eval()
+    steps = int(round(config.validation_time_s * config.task.control_hz))
+    setup = EvalSetup(config.camera, config.preprocess, replace(config.task, max_episode_steps=steps))
+    from .env import DepthNavEnv
+
+    env = DepthNavEnv(config.validation_world, setup.camera, setup.preprocess, setup.task, train=False,
+                      generator=config.generator)
+    controller = LearnedController(student)
+    out = [{"seed": s, "outcome": run_episode(env, controller, s).outcome} for s in seeds]
+    env.close()
+    return out
+
+
+# -- the loop ---------------------------------------------------------------------------------------------
+def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[[dict], None]) -> dict:
+    """Run every DAgger round; write student.pt (best on validation), latest.pt, metrics.csv, a curve PNG."""
+    teacher_file = ckpt.load(Path(config.teacher))
+    teacher, tconfig = ckpt.policy_from(teacher_file, Path(config.teacher))
+    if tconfig.observation.kind != "ranges":
+        raise CheckpointError(f"{config.teacher}: not a ranges teacher (observation.kind is {tconfig.observation.kind})")
+    if run_dir.exists() and any(run_dir.iterdir()):
+        if not force:
+            raise RunDirError(f"{run_dir}: run directory exists; pass --force to start over")
+        import shutil
+
+        shutil.rmtree(run_dir)
+    run_dir.mkdir(parents=True)
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
+    torch.manual_seed(config.seed)
+    student_config = config.student_run_config()
+    probe = _env(config, config.worlds[0], tconfig.observation, train=False)
+    shape = probe.observation_space.shape
+    probe.close()
+    student = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
+    actor_params = student.actor_parameters()
+    optimizer = torch.optim.Adam(actor_params, lr=config.lr)
+    data_obs: list[np.ndarray] = []
+    data_act: list[np.ndarray] = []
+    rows = []
+    best = -1.0
+    ctx = mp.get_context("spawn")
+    val_seeds = list(range(config.validation_episodes))
+    with ctx.Pool(config.workers) as pool:
+        for rnd in range(config.rounds):
+            started = time.perf_counter()
+            beta = config.beta[min(rnd, len(config.beta) - 1)]
+            state = {"shape": shape, "weights": {k: v.clone() for k, v in student.state_dict().items()}}
+            share = -(-config.frames_per_round // config.workers)
+            jobs = [(config, teacher_file, state, beta, config.seed * 1000 + rnd * 16 + w, share)
+                    for w in range(config.workers)]
+            parts = pool.map(_collect, jobs)
+            collect_s = time.perf_counter() - started
+            data_obs += [p[0] for p in parts]
+            data_act += [p[1] for p in parts]
+            episodes = sum(p[2]["episodes"] for p in parts)
+            collisions = sum(p[2]["collisions"] for p in parts)
+            t0 = time.perf_counter()
+            loss = _fit(student, optimizer, np.concatenate(data_obs), np.concatenate(data_act), config)
+            fit_s = time.perf_counter() - t0
+            state = {"shape": shape, "weights": student.state_dict()}
+            t0 = time.perf_counter()
+            chunks = [val_seeds[w :: config.workers] for w in range(config.workers)]
+            outcomes = [o for part in pool.map(_validate, [(config, state, c) for c in chunks]) for o in part]
+            val_s = time.perf_counter() - t0
+            success = float(np.mean([o["outcome"] == "success" for o in outcomes]))
+            collision = float(np.mean([o["outcome"] == "collision" for o in outcomes]))
+            row = {"round": rnd, "beta": beta, "frames": int(sum(len(a) for a in data_act)), "episodes": episodes,
+                   "collision_episodes": collisions, "loss": round(loss, 6), "val_success": success,
+                   "val_collision": collision, "collect_s": round(collect_s, 1), "fit_s": round(fit_s, 1),
+                   "val_s": round(val_s, 1)}
+            rows.append(row)
+            _write_rows(run_dir / "metrics.csv", rows)
+            payload = ckpt.policy_payload(student, student_config)
+            ckpt.save(run_dir / "latest.pt", {**payload, "distill_round": rnd, "val_success": success})
+            if success > best:
+                best = success
+                ckpt.save(run_dir / "student.pt", {**payload, "distill_round": rnd, "val_success": success})
+            report(row)
+    summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher,
+               "teacher_sha256": ckpt.sha256(Path(config.teacher))}
+    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    from .plots import distill_curve
+
+    distill_curve(rows, run_dir / "distill_curve.png")
+    return summary
+
+
+def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray, actions: np.ndarray,
+         config: DistillConfig) -> float:
+    """`epochs` passes of minibatch regression onto the teacher's actions; returns the last epoch's mean loss."""
+    torch.set_num_threads(config.threads)
+    student.train()
+    target = normalized(torch.from_numpy(actions), config.task)
+    n = len(obs)
+    losses = []
+    for _ in range(config.epochs):
+        order = torch.randperm(n)
+        losses = []
+        for start in range(0, n, config.batch_size):
+            idx = order[start : start + config.batch_size]
+            batch = torch.from_numpy(obs[idx.numpy()].astype(np.float32))
+            dist = student.distribution(batch)
+            pred = normalized(student.squash(dist.mean), config.task)
+            loss = (pred - target[idx]).pow(2).sum(-1).mean() + 0.1 * (dist.stddev - config.student_std).pow(2).mean()
+            optimizer.zero_grad(set_to_none=True)
+            loss.backward()
+            optimizer.step()
+            losses.append(loss.item())
+    student.eval()
+    return float(np.mean(losses))
+
+
+def _write_rows(path: Path, rows: list[dict]) -> None:
+    with open(path, "w", newline="") as f:
+        writer = csv.DictWriter(f, list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)

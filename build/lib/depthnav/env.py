@@ -1,0 +1,276 @@
+"""The Gymnasium environment: world + robot + D455 camera + pipeline + the paper's task.
+
+Reward (named terms in info["reward_terms"]): ``collision`` = -100 on a collision, else ``motion`` =
+v / (|w| + 0.1). Collision is either the paper's depth rule (more than 5% of the artefact-free
+frame's pixels at grayscale <= 7, i.e. within ~0.2 m) or a PyBullet contact; info["collision"] says
+which fired ("depth" first when both). A collision terminates and does not bootstrap; reaching
+max_episode_steps truncates.
+
+With ``observation.kind: ranges`` (the privileged teacher) nothing is rendered: the observation is the
+ground-truth ranges over the camera's field (ranges.py) and the previous action, and the depth rule
+reads those ranges instead of a frame: more than 5% of the rays with an optical-axis depth within the
+rule's 0.2 m, the column-wise form of the pixel rule. Either kind offers `privileged_obs()`, the
+teacher's observation of the current state, for distillation. The depth rule reads the clean frame, as the paper's Gazebo camera had
+no holes: a hole (0) would otherwise count as "touching" on every dark wall.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from .quiet_pybullet import p
+
+from .camera import DepthCamera, apply_artefacts, render_size
+from .config import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
+from .preprocess import Pipeline, PipelineParams
+from .ranges import RangeSensor
+from .robot import RADIUS_M, Pose, Robot
+from .worlds import WALL, World, WorldSpec, load_world_spec
+from .worldgen import GeneratorConfig, generate, split_of
+
+SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
+
+
+def pipeline_params(camera: CameraConfig, preprocess: PreprocessConfig) -> PipelineParams:
+    """The pipeline's parameters for a run config; on the direct path the render already has the small size."""
+    q = preprocess
+    size = (max(1, round(camera.width * q.scale)), max(1, round(camera.height * q.scale)))
+    return PipelineParams(gray_max_m=camera.gray_max_m, resize=q.resize, size=size, crop=q.crop,
+                          keep_rows=q.keep_rows, inpaint=q.inpaint, inpaint_radius=q.inpaint_radius, noise=q.noise,
+                          noise_std=q.noise_std, normalize=q.normalize, mean=q.mean, std=q.std)
+
+
+class DepthNavEnv(gym.Env):
+    """Depth-only roaming in one world. Each instance owns a PyBullet DIRECT client."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, world: str = "maze", camera: CameraConfig | None = None,
+                 preprocess: PreprocessConfig | None = None, task: TaskConfig | None = None, train: bool = False,
+                 observation: ObservationConfig | None = None, generator: GeneratorConfig | None = None,
+                 normalized_actions: bool = False):
+        self.camera_config = camera or CameraConfig()
+        self.observation = observation or ObservationConfig()
+        self.preprocess_config = preprocess or PreprocessConfig()
+        self.task = task or TaskConfig()
+        self.train = train
+        self.client = p.connect(p.DIRECT)
+        self.split = split_of(world)  # procedural:<split>, else None
+        self.generator = generator or GeneratorConfig()
+        self.world_index, self.world_episodes = 0, 0
+        self._build(generate(self.generator, self.split, 0) if self.split else load_world_spec(world))
+        self.pipeline = Pipeline(pipeline_params(self.camera_config, self.preprocess_config))
+        self.range_sensor = RangeSensor(self.observation, self.camera_config)
+        if self.observation.kind == "ranges":
+            low_r, high_r = self.privileged_bounds()
+            self.observation_space = gym.spaces.Box(low_r, high_r, None, np.float32)
+        else:
+            low, high = self.pipeline.bounds
+            shape = self.pipeline.output_shape(self.camera.height, self.camera.width)
+            self.observation_space = gym.spaces.Box(low, high, shape, np.float32)
+        # physical (v, w) for the project's trainer, export and runtime; [-1, 1]^2 for generic RL libraries
+        # (SB3's Gaussian with std 1 saturates on physical bounds and drives bang-bang)
+        self.normalized_actions = normalized_actions
+        if normalized_actions:
+            self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        else:
+            self.action_space = gym.spaces.Box(np.array([0.0, -self.task.w_max], np.float32),
+                                               np.array([self.task.v_max, self.task.w_max], np.float32))
+        self.dt = 1.0 / self.task.control_hz
+        rule_value = self.task.depth_rule_value * self.camera_config.gray_max_m / 255.0
+        self._touch_depth_m = rule_value + 0.5 * self.camera_config.gray_max_m / 255.0  # gray rounds to <= value
+        self.steps = 0
+        self.distance = 0.0
+        self.last_action = np.zeros(2, np.float32)
+        self.pending = np.zeros(2, np.float32)  # the command still to take effect (action_latency_steps: 1)
+        self.last_depth: np.ndarray | None = None
+        self.last_clean: np.ndarray | None = None
+
+    def _randomize_camera(self, sample: list[float] | None = None) -> None:
+        """Draw this episode's tilt, mount height, FOV, hole rate and noise (training only), or restore a draw."""
+        cam, rnd = self.camera_config, self.camera_config.randomize
+        if sample is None:
+            if not (self.train and rnd.active):
+                return
+            u = self.np_random.uniform(-1.0, 1.0, 5)
+            sample = [cam.tilt_deg + u[0] * rnd.tilt_deg, cam.mount_height_m + u[1] * rnd.mount_height_m,
+                      cam.hfov_deg + u[2] * rnd.hfov_deg,
+                      float(np.clip(cam.artefacts.surface_hole_prob + u[3] * rnd.surface_hole_prob, 0, 1)),
+                      cam.artefacts.noise_coeff * (1 + u[4] * rnd.noise_scale)]
+        tilt, height, hfov, holes, noise = sample
+        self.episode_camera = replace(cam, tilt_deg=tilt, mount_height_m=height, hfov_deg=hfov,
+                                      artefacts=replace(cam.artefacts, surface_hole_prob=holes, noise_coeff=noise))
+        self.camera = DepthCamera(self.episode_camera, self.client, (self.camera.width, self.camera.height),
+                                  self.world.special_surface_bodies)
+
+    def _camera_sample(self) -> list[float]:
+        c = self.episode_camera
+        return [c.tilt_deg, c.mount_height_m, c.hfov_deg, c.artefacts.surface_hole_prob, c.artefacts.noise_coeff]
+
+    def _build(self, spec: WorldSpec) -> None:
+        """(Re)build the world, robot and camera in this env's client; a rebuild drops every old body."""
+        p.resetSimulation(physicsClientId=self.client)
+        self.world = World(spec, self.client)
+        self.robot = Robot(self.client, ignore_bodies=(self.world.floor,))
+        self.episode_camera = self.camera_config
+        scale = self.preprocess_config.scale if self.preprocess_config.resize else None
+        self.camera = DepthCamera(self.camera_config, self.client, render_size(self.camera_config, scale),
+                                  self.world.special_surface_bodies)
+
+    def _next_world(self, seed: int | None) -> None:
+        """Procedural worlds: evaluation splits use world `seed` (identical episodes for every policy);
+        the train split draws a new world from the env's RNG every `every_episodes` episodes (and at every seeded reset)."""
+        if self.split is None:
+            return
+        if seed is not None:
+            self.world_episodes = 0  # a seeded reset decides the world itself
+        if self.split != "train" and seed is not None:
+            index = int(seed)
+        elif self.split == "train" and self.world_episodes % self.generator.every_episodes != 0:
+            self.world_episodes += 1
+            return
+        else:
+            index = int(self.np_random.integers(2**31))
+        self.world_episodes = 1
+        if index != self.world_index or self.world.spec.name != f"procedural-{self.split}-{index}":
+            self.world_index = index
+            self._build(generate(self.generator, self.split, index))
+
+    # -- gymnasium API -------------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
+        super().reset(seed=seed)
+        self._next_world(seed)
+        self._randomize_camera()
+        self.world.place_obstacles(self.np_random)
+        x, y, yaw = self.world.sample_spawn(self.np_random, SPAWN_CLEARANCE_M)
+        if options and "pose" in options:
+            x, y, yaw = options["pose"]
+        self.robot.set_pose(Pose(float(x), float(y), float(yaw)))
+        self.steps, self.distance = 0, 0.0
+        self.last_action = np.zeros(2, np.float32)
+        self.pending = np.zeros(2, np.float32)
+        obs, _ = self._observe()
+        return obs, self._info(None, None, {"motion": 0.0, "collision": 0.0})
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
+        if not np.all(np.isfinite(np.asarray(action, np.float64))):
+            raise ValueError(f"action must be finite (v, w), got {list(np.asarray(action).ravel())}")
+        if self.normalized_actions:
+            a = np.clip(np.asarray(action, np.float64), -1.0, 1.0)
+            action = ((a[0] + 1) / 2 * self.task.v_max, a[1] * self.task.w_max)
+        v = float(np.clip(action[0], 0.0, self.task.v_max))
+        w = float(np.clip(action[1], -self.task.w_max, self.task.w_max))
+        if self.task.action_latency_steps:
+            (v, w), self.pending = self.pending.tolist(), np.array([v, w], np.float32)
+        self.last_action = np.array([v, w], np.float32)
+        before = self.robot.pose
+        hit = self.robot.drive(v, w, self.dt)
+        self.steps += 1
+        self.distance += math.hypot(self.robot.pose.x - before.x, self.robot.pose.y - before.y)
+        obs, too_near = self._observe()
+        collision, hit_class = None, None
+        if too_near:
+            collision, hit_class = "depth", self._nearest_class()
+        elif hit:
+            collision, hit_class = "contact", self.world.body_class.get(hit[0], WALL)
+        terms = {"motion": 0.0 if collision else v / (abs(w) + 0.1),
+                 "collision": self.task.collision_penalty if collision else 0.0}
+        terminated = collision is not None
+        truncated = not terminated and self.steps >= self.task.max_episode_steps
+        return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
+
+    # -- internals ------------------------------------------------------------------------------------
+    def privileged_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        n = self.observation.rays
+        low, high = np.zeros(n, np.float32), np.ones(n, np.float32)
+        if self.observation.last_action:
+            low, high = np.concatenate([low, [0.0, -1.0]]), np.concatenate([high, [1.0, 1.0]])
+        return low.astype(np.float32), high.astype(np.float32)
+
+    def privileged_obs(self, ranges: np.ndarray | None = None) -> np.ndarray:
+        """The teacher's observation now: ranges / max range, then the previous (v / v_max, w / w_max)."""
+        if ranges is None:
+            ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
+        obs = ranges / self.observation.max_range_m
+        if self.observation.last_action:
+            scaled = self.last_action / np.array([self.task.v_max, self.task.w_max], np.float32)
+            obs = np.concatenate([obs, scaled])
+        return obs.astype(np.float32)
+
+    def _observe(self) -> tuple[np.ndarray, bool]:
+        if self.observation.kind == "ranges":
+            ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
+            near = np.count_nonzero(self.range_sensor.planar(ranges) <= self._touch_depth_m)
+            too_near = self.task.depth_rule and near > self.task.depth_rule_fraction * ranges.size
+            return self.privileged_obs(ranges), bool(too_near)
+        clean, mask = self.camera.render(self.robot.pose)
+        depth = apply_artefacts(clean, mask, self.camera.special, self.episode_camera, self.np_random)
+        self.last_clean, self.last_depth = clean, depth
+        obs = self.pipeline(depth, self.np_random, train=self.train)
+        too_near = False
+        if self.task.depth_rule:
+            too_near = np.count_nonzero(clean <= self._touch_depth_m) > self.task.depth_rule_fraction * clean.size
+        return obs, bool(too_near)
+
+    def _nearest_class(self) -> str:
+        best, best_class = math.inf, WALL
+        for body, cls in self.world.body_class.items():
+            for pt in p.getClosestPoints(self.robot.body, body, 0.5, physicsClientId=self.client):
+                if pt[8] < best:
+                    best, best_class = pt[8], cls
+        return best_class
+
+    def _info(self, collision: str | None, hit_class: str | None, terms: dict[str, float]) -> dict[str, Any]:
+        pose = self.robot.pose
+        return {"pose": (pose.x, pose.y, pose.yaw), "distance_m": self.distance, "steps": self.steps,
+                "goal_reached": self.world.in_goal(pose.x, pose.y), "collision": collision,
+                "hit_class": hit_class, "reward_terms": terms, "command": tuple(float(a) for a in self.last_action)}
+
+    # -- exact resume ---------------------------------------------------------------------------------
+    def get_state(self) -> dict[str, Any]:
+        """Everything that decides the future of this env, as plain Python values (weights_only-safe)."""
+        pose = self.robot.pose
+        rng = self.np_random.bit_generator.state
+        return {"rng": _stringify(rng), "pose": [pose.x, pose.y, pose.yaw], "steps": self.steps,
+                "distance": self.distance, "obstacles": [list(q) for q in self.world.poses],
+                "last_action": [float(a) for a in self.last_action], "pending": [float(a) for a in self.pending],
+                "world": [self.world_index, self.world_episodes], "camera": self._camera_sample()}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        if self.split is not None:
+            self.world_index, self.world_episodes = state["world"]
+            self._build(generate(self.generator, self.split, self.world_index))
+        self.np_random.bit_generator.state = _unstringify(state["rng"])
+        self.world.set_poses(state["obstacles"])
+        self.robot.set_pose(Pose(*state["pose"]))
+        self.steps, self.distance = state["steps"], state["distance"]
+        self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
+        self.pending = np.array(state.get("pending", [0.0, 0.0]), np.float32)
+        if "camera" in state and state["camera"] != self._camera_sample():
+            self._randomize_camera(state["camera"])
+
+    def close(self) -> None:
+        if self.client is not None and p.isConnected(self.client):
+            p.disconnect(self.client)
+        self.client = None
+
+
+def _stringify(value: Any) -> Any:
+    """numpy's PCG64 state holds 128-bit ints; store ints as strings so torch.load(weights_only) is safe."""
+    if isinstance(value, dict):
+        return {k: _stringify(v) for k, v in value.items()}
+    if isinstance(value, int) and not isinstance(value, bool):
+        return f"int:{value}"
+    return value
+
+
+def _unstringify(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {k: _unstringify(v) for k, v in value.items()}
+    if isinstance(value, str) and value.startswith("int:"):
+        return int(value[4:])
+    return value

@@ -1,0 +1,29 @@
+"""Typed errors. Library code raises these; only the CLI turns them into messages and exit codes."""
+
+
+class DepthnavError(Exception):
+    """Base class: a problem the user can fix, reported as one line (exit code 2 in the CLI)."""
+
+
+class ConfigError(DepthnavError):
+    """A config or world file is malformed, has unknown/missing keys, wrong types or impossible values."""
+
+
+class CheckpointError(DepthnavError):
+    """A checkpoint is missing, truncated, foreign or of another architecture."""
+
+
+class FrameError(DepthnavError):
+    """A depth frame cannot be processed (NaN/inf, wrong shape or dtype, all holes)."""
+
+
+class RunDirError(DepthnavError):
+    """A run or export directory is in a state that refuses the command (exists, empty, foreign)."""
+
+
+class WorkerFailed(Exception):
+    """An env in a worker process raised: the run stops, keeps its last checkpoint (exit code 1)."""
+
+
+class TrainingDiverged(Exception):
+    """A NaN/inf loss: the run stops and keeps its last good checkpoint (exit code 1)."""

@@ -1,0 +1,255 @@
+"""Evaluation: run a policy (learned, reactive or map) through seeded episodes and summarize them.
+
+Episode i starts from env.reset(seed=seed + i): the obstacle jitter and the spawn are drawn first
+from that seed, so every policy meets identical episodes. An episode succeeds when the robot is in
+the goal region without a collision before the time limit; it ends at success, collision or timeout.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any, Callable, Protocol
+
+import numpy as np
+
+from .data import data_dir
+from .config import CameraConfig, ObservationConfig, PreprocessConfig, RunConfig, TaskConfig
+from .env import DepthNavEnv
+from .errors import CheckpointError
+from .worlds import OBSTACLE_CLASSES, WALL
+
+CHECKPOINTS = data_dir("checkpoints")
+STUDENT_CHECKPOINT = CHECKPOINTS / "student.pt"  # the navigating policy (teacher -> DAgger student)
+PAPER_CHECKPOINT = CHECKPOINTS / "paper.pt"  # the paper's method (pure PPO from pixels), kept for comparison
+SPIN_FRACTION = 0.5  # an episode "spins" when most of its steps turn in place
+
+
+class Controller(Protocol):
+    name: str
+
+    def reset(self, env: DepthNavEnv) -> None: ...
+
+    def act(self, obs: np.ndarray, env: DepthNavEnv) -> np.ndarray: ...
+
+
+class LearnedController:
+    """The trained actor: Gaussian means (deterministic) unless stochastic."""
+
+    name = "learned"
+
+    def __init__(self, policy, stochastic: bool = False):
+        import torch
+
+        self.policy, self.stochastic, self.torch = policy, stochastic, torch
+
+    def reset(self, env: DepthNavEnv) -> None:
+        pass
+
+    def act(self, obs: np.ndarray, env: DepthNavEnv) -> np.ndarray:
+        action = self.policy.act(self.torch.from_numpy(obs[None]), deterministic=not self.stochastic)[0]
+        return action[0].numpy()
+
+
+@dataclass
+class EpisodeResult:
+    seed: int
+    outcome: str  # success | collision | timeout
+    steps: int
+    nav_time_s: float
+    path_length_m: float
+    mean_abs_w: float
+    spun: bool
+    hit_class: str | None
+    collision: str | None
+    spawn: tuple[float, float, float]
+    trajectory: list[tuple[float, float]] = field(repr=False, default_factory=list)
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    """95% Wilson score interval for a binomial proportion."""
+    if n == 0:
+        return 0.0, 1.0
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return max(0.0, centre - half), min(1.0, centre + half)
+
+
+def default_checkpoint(runs_dir: Path = Path("runs")) -> Path:
+    """checkpoints/student.pt, else checkpoints/paper.pt, else the newest run's best.pt."""
+    for shipped in (STUDENT_CHECKPOINT, PAPER_CHECKPOINT):
+        if shipped.is_file():
+            return shipped
+    candidates = sorted(runs_dir.glob("*/checkpoints/best.pt"), key=lambda q: q.stat().st_mtime)
+    if not candidates:
+        raise CheckpointError(f"no checkpoint: neither {PAPER_CHECKPOINT} nor any {runs_dir}/*/checkpoints/best.pt "
+                              "exists (train one with `depthnav train`, or pass --checkpoint)")
+    return candidates[-1]
+
+
+def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Callable | None = None) -> EpisodeResult:
+    obs, info = env.reset(seed=seed)
+    controller.reset(env)
+    spawn = info["pose"]
+    trajectory = [spawn[:2]]
+    abs_w, spin_steps, outcome, steps = 0.0, 0, "timeout", 0
+    hit_class = collision = None
+    v_max = env.task.v_max
+    while True:
+        action = np.clip(controller.act(obs, env), env.action_space.low, env.action_space.high)
+        obs, _, terminated, truncated, info = env.step(action)
+        steps += 1
+        abs_w += abs(float(action[1]))
+        spin_steps += float(action[0]) < 0.1 * v_max and abs(float(action[1])) > 0.2
+        trajectory.append(info["pose"][:2])
+        if on_step:
+            on_step(env, obs, info)
+        if terminated:
+            outcome, hit_class, collision = "collision", info["hit_class"], info["collision"]
+            break
+        if info["goal_reached"]:
+            outcome = "success"
+            break
+        if truncated:
+            break
+    return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
+                         spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory)
+
+
+def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, Any]:
+    """The eval report (every key the README and JSON promise)."""
+    n = len(results)
+    outcomes = [r.outcome for r in results]
+    wins = outcomes.count("success")
+    successful = [r for r in results if r.outcome == "success"]
+    by_class = {c: 0 for c in (*OBSTACLE_CLASSES, WALL)}
+    for r in results:
+        if r.outcome == "collision":
+            by_class[r.hit_class or WALL] += 1
+    lo, hi = wilson_interval(wins, n)
+    return {
+        **meta,
+        "episodes": n,
+        "success_rate": wins / n,
+        "success_ci95": [lo, hi],
+        "collision_rate": outcomes.count("collision") / n,
+        # no collision before the goal or the time limit: what a roaming policy is trained for
+        "survival_rate": 1 - outcomes.count("collision") / n,
+        "collisions_by_class": by_class,
+        "timeout_rate": outcomes.count("timeout") / n,
+        "mean_nav_time_s": float(np.mean([r.nav_time_s for r in successful])) if successful else None,
+        "mean_path_length_m": float(np.mean([r.path_length_m for r in results])),
+        "mean_abs_angular_velocity": float(np.mean([r.mean_abs_w for r in results])),
+        "spin_rate": float(np.mean([r.spun for r in results])),
+    }
+
+
+@dataclass(frozen=True)
+class EvalSetup:
+    camera: CameraConfig
+    preprocess: PreprocessConfig
+    task: TaskConfig
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+
+
+def eval_setup(config: RunConfig | None, time_limit_s: float) -> EvalSetup:
+    """The sensor and pipeline the policy was trained with; the time limit of evaluation episodes."""
+    camera = config.camera if config else CameraConfig()
+    preprocess = config.preprocess if config else PreprocessConfig()
+    task = config.task if config else TaskConfig()
+    steps = max(1, int(round(time_limit_s * task.control_hz)))
+    observation = config.observation if config else ObservationConfig()
+    return EvalSetup(camera, preprocess, replace(task, max_episode_steps=steps), observation)
+
+
+def override(config: RunConfig | None, items: list[str]) -> RunConfig:
+    """Eval-time --set overrides of the sensor, pipeline or task (never the network)."""
+    from .strictyaml import apply_overrides, build, to_dict
+
+    data = to_dict(config) if config else {"stages": [{"name": "eval", "world": "maze", "max_steps": 1}]}
+    apply_overrides(data, items, "--set", sections=("camera", "preprocess", "task"))
+    return build(RunConfig, data, "--set")
+
+
+def make_controller(kind: str, setup: EvalSetup, policy=None, stochastic: bool = False) -> Controller:
+    from .baselines import MapPlanner, ReactiveController
+
+    if kind == "learned":
+        return LearnedController(policy, stochastic)
+    if kind == "reactive":
+        return ReactiveController(setup.camera, setup.preprocess, setup.task)
+    return MapPlanner(setup.task)
+
+
+def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int, seed: int,
+             progress: Callable[[int], None] | None = None, on_step: Callable | None = None, workers: int = 1
+             ) -> tuple[list[EpisodeResult], dict[str, float]]:
+    """Run episodes seed .. seed + episodes - 1, over `workers` processes (1: in this process; a video's
+    on_step needs 1); also time the controller's decisions (ms per step, median and p99)."""
+    seeds = list(range(seed, seed + episodes))
+    results: list[EpisodeResult] = []
+    timings: list[float] = []
+    if workers <= 1 or on_step is not None:
+        _init_worker(world, controller, setup)
+        try:
+            for i, s in enumerate(seeds):
+                result, ms = _run_seed(s, on_step)
+                results.append(result)
+                timings += ms
+                if progress:
+                    progress(i + 1)
+        finally:
+            _WORKER["env"].close()
+    else:
+        import multiprocessing as mp
+
+        with mp.get_context("spawn").Pool(workers, _init_worker, (world, controller, setup)) as pool:
+            for i, (result, ms) in enumerate(pool.imap(_run_seed, seeds)):
+                results.append(result)
+                timings += ms
+                if progress:
+                    progress(i + 1)
+    ms = np.array(timings)
+    hz = setup.task.control_hz
+    return results, {"decision_ms_p50": float(np.median(ms)), "decision_ms_p99": float(np.percentile(ms, 99)),
+                     "cpu_percent_at_control_rate": float(np.median(ms) * hz / 10.0)}
+
+
+_WORKER: dict[str, Any] = {}  # the env and controller of this (worker) process
+
+
+def _init_worker(world: str, controller: Controller, setup: EvalSetup) -> None:
+    import torch
+
+    # batch-1 decisions gain nothing from threads, and OpenMP threads spinning beside a busy core
+    # (a training run, the other eval worker) made a 0.1 ms MLP call take 6 ms
+    torch.set_num_threads(1)
+    _WORKER["env"] = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False,
+                                 observation=setup.observation)
+    _WORKER["controller"] = controller
+
+
+def _run_seed(seed: int, on_step: Callable | None = None) -> tuple[EpisodeResult, list[float]]:
+    """One episode in this process's env; the controller's decision times in ms."""
+    controller, timings = _WORKER["controller"], []
+    act = controller.act
+
+    def timed(obs, env_):
+        t = time.perf_counter()
+        out = act(obs, env_)
+        timings.append((time.perf_counter() - t) * 1e3)
+        return out
+
+    controller.act = timed  # type: ignore[method-assign]
+    try:
+        return run_episode(_WORKER["env"], controller, seed, on_step), timings
+    finally:
+        controller.act = act  # type: ignore[method-assign]
+
+
+def results_json(results: list[EpisodeResult]) -> list[dict[str, Any]]:
+    return [{k: v for k, v in asdict(r).items() if k != "trajectory"} for r in results]

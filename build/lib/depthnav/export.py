@@ -1,0 +1,153 @@
+"""Export the deterministic actor (ONNX opset 17, or TorchScript) with a deployment contract.
+
+The folder holds: policy.onnx (input "obs" 1x1x27x64 preprocessed, output "action" (v, w) inside
+the velocity limits), optionally policy.int8.onnx (dynamic int8 weights), contract.json (shapes,
+every preprocessing parameter, the grayscale scale, camera intrinsics and mount, limits, control
+rate, source checkpoint and its sha256, parity figures) and frames.npz: simulated raw D455 frames
+(uint16 mm) on which parity was checked, ready for `depthnav eval --replay`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import shutil
+import warnings
+from dataclasses import replace
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from . import __version__
+from .camera import intrinsics
+from .checkpoint import load_policy, sha256
+from .config import RunConfig
+from .deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
+from .env import DepthNavEnv, pipeline_params
+from .errors import CheckpointError, RunDirError
+from .policy import ActorCritic, DeterministicActor
+
+PARITY_TOLERANCE = 1e-5
+
+
+def prepare_folder(out: Path, force: bool) -> None:
+    """Refuse a non-empty folder unless --force; never overwrite a folder holding someone else's contract."""
+    if out.exists() and any(out.iterdir()):
+        if (out / CONTRACT).exists():
+            read_contract(out)  # a foreign contract raises here, even with --force
+        if not force:
+            raise RunDirError(f"{out}: folder is not empty (pass --force to replace the export in it)")
+        if not (out / CONTRACT).exists():
+            raise RunDirError(f"{out}: folder holds files but no depthnav export; refusing to overwrite them")
+        shutil.rmtree(out)
+    out.mkdir(parents=True, exist_ok=True)
+
+
+def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int, seed: int) -> np.ndarray:
+    """Raw native D455 frames (uint16 mm) from the policy driving in the simulator."""
+    camera = replace(config.camera, render="native")
+    env = DepthNavEnv(world, camera, config.preprocess, config.task, train=False)
+    obs, _ = env.reset(seed=seed)
+    frames = []
+    for _ in range(count):
+        frames.append(np.round(env.last_depth * 1000).clip(0, 65535).astype(np.uint16))
+        action = policy.act(torch.from_numpy(obs[None]), deterministic=True)[0][0].numpy()
+        obs, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            obs, _ = env.reset()
+    env.close()
+    return np.stack(frames)
+
+
+def export_onnx(actor: torch.nn.Module, shape: tuple[int, ...], path: Path) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # the TorchScript-based exporter warns that it is deprecated
+        torch.onnx.export(actor, (torch.zeros(1, *shape),), str(path), opset_version=17, input_names=["obs"],
+                          output_names=["action"], dynamo=False)
+
+
+def quantize(src: Path, dst: Path) -> None:
+    import logging
+
+    from onnxruntime.quantization import QuantType, quantize_dynamic
+
+    logging.getLogger().setLevel(logging.ERROR)  # it suggests an optional pre-processing pass on every call
+    quantize_dynamic(str(src), str(dst), weight_type=QuantType.QInt8)
+
+
+def parity(model: Path, actor: torch.nn.Module, observations: np.ndarray) -> float:
+    """Max |torch - onnxruntime| over the observations."""
+    sess = session(model)
+    with torch.no_grad():
+        expected = actor(torch.from_numpy(observations)).numpy()
+    got = np.concatenate([sess.run(None, {"obs": o[None]})[0] for o in observations])
+    return float(np.abs(expected - got).max())
+
+
+def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], model_file: str) -> dict[str, Any]:
+    cam = config.camera
+    params = pipeline_params(cam, config.preprocess)
+    contract = {
+        "schema": CONTRACT_SCHEMA, "version": CONTRACT_VERSION, "created": datetime.now(timezone.utc).isoformat(),
+        "depthnav": __version__, "torch": str(torch.__version__),
+        "model": {"file": model_file, "input": "obs", "input_shape": [1, *shape], "input_dtype": "float32",
+                  "output": "action", "output_shape": [1, 2], "output_meaning": ["v (m/s)", "w (rad/s)"],
+                  "deterministic": True},
+        "preprocessing": {**dataclasses.asdict(replace(params, noise=False)),
+                          "order": ["grayscale", "resize", "crop", "inpaint", "normalize"]},
+        "grayscale": {"formula": "gray = 255 * depth_m / gray_max_m (clipped to 0..255), 0 = no data",
+                      "gray_max_m": cam.gray_max_m},
+        "sensor": {"model": "Intel RealSense D455", "depth_units_m": 0.001, "format": "uint16 millimetres, 0 = no data",
+                   "min_range_m": cam.min_range_m, "max_range_m": cam.max_range_m},
+        "camera": {**intrinsics(cam, cam.width, cam.height), "hfov_deg": cam.hfov_deg, "vfov_deg": cam.vfov_deg,
+                   "mount_height_m": cam.mount_height_m, "mount_forward_m": cam.mount_forward_m,
+                   "tilt_down_deg": cam.tilt_deg},
+        "limits": {"v_max": config.task.v_max, "w_max": config.task.w_max},
+        "control_hz": config.task.control_hz,
+        "source": {"checkpoint": str(checkpoint), "sha256": sha256(checkpoint)},
+    }
+    return json.loads(json.dumps(contract))  # exactly what contract.json will hold (tuples become lists)
+
+
+def export(checkpoint: Path, out: Path, fmt: str = "onnx", force: bool = False, int8: bool = True,
+           world: str = "corridor", frames: int = 32, seed: int = 0) -> dict[str, Any]:
+    """Write the export folder; returns the contract. Parity above tolerance is a runtime failure."""
+    policy, config, _ = load_policy(checkpoint)
+    if config.observation.kind != "depth":
+        raise CheckpointError(f"{checkpoint}: a {config.observation.kind} teacher sees the ground-truth map, "
+                              "not the camera; export a depth policy (e.g. the distilled checkpoints/student.pt)")
+    prepare_folder(out, force)
+    actor = DeterministicActor(policy).eval()
+    shape = policy.input_shape
+    raw = record_frames(config, policy, world, frames, seed)
+    np.savez_compressed(out / "frames.npz", frames=raw)
+    if fmt == "torchscript":
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            torch.jit.trace(actor, torch.zeros(1, *shape)).save(str(out / "policy.ts"))
+        contract = build_contract(config, checkpoint, shape, "policy.ts")
+        (out / CONTRACT).write_text(json.dumps(contract, indent=2))
+        return contract
+    export_onnx(actor, shape, out / "policy.onnx")
+    contract = build_contract(config, checkpoint, shape, "policy.onnx")
+    (out / CONTRACT).write_text(json.dumps(contract, indent=2))
+    nav = Navigator.from_export(out)
+    observations = np.concatenate([nav.observe(f) for f in raw])  # the deploy runtime's own preprocessing
+    err = parity(out / "policy.onnx", actor, observations)
+    contract["parity"] = {"frames": len(raw), "max_abs_diff": err, "tolerance": PARITY_TOLERANCE,
+                          "passed": err <= PARITY_TOLERANCE}
+    if int8:
+        quantize(out / "policy.onnx", out / "policy.int8.onnx")
+        contract["quantized"] = {"file": "policy.int8.onnx", "scheme": "dynamic int8 weights (onnxruntime)",
+                                 "max_abs_diff": parity(out / "policy.int8.onnx", actor, observations)}
+    (out / CONTRACT).write_text(json.dumps(contract, indent=2))
+    if err > PARITY_TOLERANCE:
+        raise ParityError(f"ONNX output differs from torch by {err:.2e} > {PARITY_TOLERANCE:.0e} on {len(raw)} frames")
+    return contract
+
+
+class ParityError(Exception):
+    """The exported model does not reproduce the torch policy (exit code 1)."""

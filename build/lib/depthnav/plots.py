@@ -1,0 +1,177 @@
+"""PNG figures: learning curves (the paper's Figures 6 and 7). Matplotlib runs headless (Agg)."""
+
+from __future__ import annotations
+
+import csv
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def moving_average(values: np.ndarray, window: int) -> np.ndarray:
+    """Trailing mean over up to `window` values (same length as the input)."""
+    if len(values) == 0:
+        return values
+    cumsum = np.cumsum(np.insert(values.astype(np.float64), 0, 0.0))
+    idx = np.arange(1, len(values) + 1)
+    lo = np.maximum(0, idx - window)
+    return (cumsum[idx] - cumsum[lo]) / (idx - lo)
+
+
+def episode_returns(metrics_csv: Path, stage: str) -> np.ndarray:
+    with open(metrics_csv, newline="") as f:
+        rows = [r for r in csv.DictReader(f) if r["kind"] == "episode" and r["stage"] == stage]
+    return np.array([float(r["return"]) for r in rows])
+
+
+def learning_curve(metrics_csv: Path, stage: str, world: str, out: Path, window: int = 50) -> None:
+    """Return per episode and its smoothed trend for one stage."""
+    returns = episode_returns(metrics_csv, stage)
+    fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
+    episodes = np.arange(1, len(returns) + 1)
+    ax.plot(episodes, returns, color="tab:blue", alpha=0.3, lw=0.8, label="return per episode")
+    ax.plot(episodes, moving_average(returns, window), color="tab:blue", lw=2, label=f"mean of last {window}")
+    ax.set_xlabel("episode")
+    ax.set_ylabel("return")
+    ax.set_title(f"stage '{stage}' (world {world}): {len(returns)} episodes")
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right")
+    fig.tight_layout()
+    tmp = out.with_name(f".{out.stem}.tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(out)
+
+
+OUTCOME_COLOURS = {"success": "tab:green", "collision": "tab:red", "timeout": "tab:orange"}
+
+
+def draw_map(ax, world) -> None:
+    """The world from above: walls and obstacles (as placed now) dark, goal region green."""
+    from .worlds import MAP_RES_M
+
+    occ = world.occupancy
+    h, w = occ.shape
+    ax.imshow(1 - occ, cmap="gray", origin="lower", extent=(0, w * MAP_RES_M, 0, h * MAP_RES_M), vmin=-0.3, vmax=1)
+    cell = world.spec.cell_m
+    for r, row in enumerate(world.rows):
+        for c, ch in enumerate(row):
+            if ch == "G":
+                ax.add_patch(plt.Rectangle((c * cell, world.cell_y(r) - cell / 2), cell, cell, color="tab:green",
+                                           alpha=0.25, lw=0))
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+
+
+def trajectories_png(world_name: str, results, out: Path, title: str, grid: int = 12) -> None:
+    """Trajectories over the map; for a procedural split, the first `grid` episodes, each on its own world."""
+    from .quiet_pybullet import p as pb
+
+    from .worldgen import generate, split_of
+    from .worlds import World, load_world_spec
+    from .config import GeneratorConfig
+
+    split = split_of(world_name)
+    client = pb.connect(pb.DIRECT)
+    try:
+        if split is None:
+            return trajectories(World(load_world_spec(world_name), client), results, out, title)
+        shown = results[:grid]
+        cols = 4
+        fig, axes = plt.subplots(-(-len(shown) // cols), cols, figsize=(16, 3.6 * -(-len(shown) // cols)), dpi=90,
+                                 squeeze=False)
+        for ax, r in zip(axes.flat, shown):
+            draw_map(ax, World(generate(GeneratorConfig(), split, r.seed), client))
+            xy = np.array(r.trajectory)
+            ax.plot(xy[:, 0], xy[:, 1], color=OUTCOME_COLOURS[r.outcome], lw=1.2)
+            ax.plot(xy[0, 0], xy[0, 1], "o", color="tab:blue", ms=3)
+            ax.set_title(f"world {r.seed}: {r.outcome}" + (f" ({r.hit_class})" if r.hit_class else ""), fontsize=9)
+            pb.resetSimulation(physicsClientId=client)
+        for ax in list(axes.flat)[len(shown):]:
+            ax.axis("off")
+        fig.suptitle(title)
+        fig.tight_layout()
+        fig.savefig(out)
+        plt.close(fig)
+    finally:
+        pb.disconnect(client)
+
+
+def worlds_png(names: list[str], out: Path, indices: list[int] | None = None) -> None:
+    """A picture of worlds from above: hand-written by name, or procedural:<split> worlds at `indices`."""
+    from .quiet_pybullet import p as pb
+
+    from .config import GeneratorConfig
+    from .worldgen import generate, split_of
+    from .worlds import World, load_world_spec
+
+    specs = []
+    for name in names:
+        split = split_of(name)
+        specs += [generate(GeneratorConfig(), split, i) for i in (indices or [0])] if split else [load_world_spec(name)]
+    cols = min(4, len(specs))
+    rows = -(-len(specs) // cols)
+    fig, axes = plt.subplots(rows, cols, figsize=(4 * cols, 3.6 * rows), dpi=90, squeeze=False)
+    client = pb.connect(pb.DIRECT)
+    try:
+        for ax, spec in zip(axes.flat, specs):
+            world = World(spec, client)
+            draw_map(ax, world)
+            for r, row in enumerate(world.rows):  # spawn cells, and dark / reflective wall cells
+                for c, ch in enumerate(row):
+                    colour = {"S": "tab:blue", "D": "black", "R": "tab:cyan"}.get(ch)
+                    if colour:
+                        ax.add_patch(plt.Rectangle((c * spec.cell_m, world.cell_y(r) - spec.cell_m / 2), spec.cell_m,
+                                                   spec.cell_m, color=colour, alpha=0.15 if ch == "S" else 0.9, lw=0))
+            ax.set_title(f"{spec.name}\n{spec.description}", fontsize=8)
+            pb.resetSimulation(physicsClientId=client)
+    finally:
+        pb.disconnect(client)
+    for ax in list(axes.flat)[len(specs):]:
+        ax.axis("off")
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def trajectories(world, results, out: Path, title: str) -> None:
+    """Every episode's path, coloured by outcome, over the map (obstacles at the file's positions)."""
+    world.place_obstacles(None)
+    fig, ax = plt.subplots(figsize=(8, 6.5), dpi=110)
+    draw_map(ax, world)
+    for r in results:
+        xy = np.array(r.trajectory)
+        ax.plot(xy[:, 0], xy[:, 1], color=OUTCOME_COLOURS[r.outcome], lw=0.8, alpha=0.6)
+        ax.plot(xy[0, 0], xy[0, 1], "o", color="tab:blue", ms=2)
+        if r.outcome == "collision":
+            ax.plot(xy[-1, 0], xy[-1, 1], "x", color="tab:red", ms=5)
+    handles = [plt.Line2D([], [], color=c, label=k) for k, c in OUTCOME_COLOURS.items()]
+    ax.legend(handles=handles, loc="upper right", fontsize=8)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def distill_curve(rows: list[dict], out: Path) -> None:
+    """DAgger rounds: imitation loss and validation success / collision rates."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6), dpi=110)
+    r = [row["round"] for row in rows]
+    a.plot(r, [row["loss"] for row in rows], "o-")
+    a.set_xlabel("DAgger round")
+    a.set_ylabel("imitation loss (last epoch)")
+    a.set_yscale("log")
+    b.plot(r, [row["val_success"] for row in rows], "o-", color="tab:green", label="success")
+    b.plot(r, [row["val_collision"] for row in rows], "o-", color="tab:red", label="collision")
+    b.set_xlabel("DAgger round")
+    b.set_ylabel(f"validation rate ({rows[0].get('val_episodes', '')} episodes)")
+    b.set_ylim(0, 1)
+    b.legend()
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)

@@ -1,0 +1,54 @@
+"""A privileged 2-D range sensor: ground-truth distances over the camera's field of view, from the occupancy map.
+
+The teacher policy sees this instead of depth images (Learning by Cheating, Chen et al. 2019): no
+rendering, so its steps cost a fraction of a depth step. It sees only what the camera sees: the rays
+leave the camera mount and span the camera's horizontal field (a wider teacher, +-120 deg, was
+measured to make a student that cannot imitate what it cannot see: 2% on unseen against 54%).
+Every obstacle class is on the map, bricks included, which the camera also sees (pitched 10 deg down).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .config import CameraConfig, ObservationConfig
+from .robot import Pose
+from .worlds import MAP_RES_M
+
+MARCH_M = 0.025  # ray-march step: half a map cell, so no obstacle is stepped over
+
+
+class RangeSensor:
+    """Distances (metres, capped at max_range_m) along `rays` rays spread over the field of view."""
+
+    def __init__(self, observation: ObservationConfig, camera: CameraConfig):
+        self.max_range = observation.max_range_m
+        self.mount_forward = camera.mount_forward_m
+        half = math.radians(observation.fov_deg) / 2
+        # ray 0 on the left, like image column 0 (positive yaw turns left)
+        self.angles = np.linspace(half, -half, observation.rays)
+        self.steps = np.arange(1, int(math.ceil(self.max_range / MARCH_M)) + 1) * MARCH_M
+
+    def read(self, occupancy: np.ndarray, pose: Pose) -> np.ndarray:
+        """Ranges (float32, one per ray) from the camera at `pose` on the uint8 map (1 = occupied)."""
+        cx = pose.x + self.mount_forward * math.cos(pose.yaw)
+        cy = pose.y + self.mount_forward * math.sin(pose.yaw)
+        heading = pose.yaw + self.angles
+        xs = cx + np.cos(heading)[:, None] * self.steps[None, :]
+        ys = cy + np.sin(heading)[:, None] * self.steps[None, :]
+        cols = np.floor(xs / MAP_RES_M).astype(np.int64)
+        rows = np.floor(ys / MAP_RES_M).astype(np.int64)
+        h, w = occupancy.shape
+        inside = (rows >= 0) & (rows < h) & (cols >= 0) & (cols < w)
+        hit = ~inside  # outside the map counts as a wall
+        hit[inside] = occupancy[rows[inside], cols[inside]] > 0
+        first = np.where(hit.any(axis=1), hit.argmax(axis=1), len(self.steps))
+        dist = np.where(first < len(self.steps), self.steps[np.minimum(first, len(self.steps) - 1)] - MARCH_M / 2,
+                        self.max_range)
+        return np.minimum(dist, self.max_range).astype(np.float32)
+
+    def planar(self, ranges: np.ndarray) -> np.ndarray:
+        """Depth along the optical axis of each ray's hit (what a depth pixel in that column would read)."""
+        return ranges * np.cos(self.angles).astype(np.float32)

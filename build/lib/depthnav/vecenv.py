@@ -1,0 +1,237 @@
+"""Worker processes (default one per core), each running a few envs, each env with its own PyBullet client and seed.
+
+Workers reset themselves when an episode ends and hand back the final observation (for the
+truncation bootstrap) and the episode's summary. Their whole state can be read and restored, which is
+what makes `depthnav resume` exact. Workers are started with "spawn" (no forked torch threads) and
+exit when the trainer's end of the pipe closes, so a killed trainer leaves no orphans.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import signal
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .errors import WorkerFailed
+from .config import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
+
+
+@dataclass
+class EnvSpec:
+    """What a worker needs to build its env (plain, picklable data)."""
+
+    world: str
+    camera: CameraConfig
+    preprocess: PreprocessConfig
+    task: TaskConfig
+    train: bool = True
+    observation: ObservationConfig = field(default_factory=ObservationConfig)
+    generator: GeneratorConfig | None = None
+
+    def make(self):
+        """The env this spec describes (imported here: workers never need torch)."""
+        from .env import DepthNavEnv
+
+        return DepthNavEnv(self.world, self.camera, self.preprocess, self.task, self.train, self.observation, self.generator)
+
+
+@dataclass
+class EpisodeTracker:
+    """Running totals of the episode in progress."""
+
+    ret: float = 0.0
+    length: int = 0
+    terms: dict[str, float] = field(default_factory=dict)
+
+
+class _Slot:
+    """One env in a worker, with its episode in progress."""
+
+    def __init__(self, spec: EnvSpec):
+        self.env = spec.make()
+        self.tracker = EpisodeTracker()
+
+    def reset(self, seed: int | None) -> np.ndarray:
+        self.tracker = EpisodeTracker()
+        return self.env.reset(seed=seed)[0]
+
+    def step(self, action: np.ndarray) -> tuple:
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        tr = self.tracker
+        tr.ret += reward
+        tr.length += 1
+        for k, v in info["reward_terms"].items():
+            tr.terms[k] = tr.terms.get(k, 0.0) + v
+        episode, final_obs = None, None
+        if terminated or truncated:
+            episode = {"return": tr.ret, "length": tr.length, "collision": info["collision"],
+                       "hit_class": info["hit_class"], "distance_m": info["distance_m"],
+                       "goal_reached": info["goal_reached"], "terms": dict(tr.terms)}
+            final_obs = obs
+            obs = self.reset(None)
+        return obs, reward, terminated, truncated, episode, final_obs
+
+    def get_state(self) -> dict:
+        return {"env": self.env.get_state(), "ret": self.tracker.ret, "length": self.tracker.length,
+                "terms": dict(self.tracker.terms)}
+
+    def set_state(self, state: dict) -> None:
+        self.env.set_state(state["env"])
+        self.tracker = EpisodeTracker(state["ret"], state["length"], dict(state["terms"]))
+
+
+def _worker(conn: Any, specs: list[EnvSpec]) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the trainer's to handle
+    slots: list[_Slot] = []
+    try:
+        try:
+            for spec in specs:
+                slots.append(_Slot(spec))
+        except Exception as exc:  # e.g. a bad world: say so to every command instead of dying unheard
+            failure = _Failure(len(slots), f"building the env: {type(exc).__name__}: {exc}".splitlines()[0])
+            while conn.recv()[0] != "close":
+                conn.send(failure)
+            return
+        _serve(conn, slots)
+    except (BrokenPipeError, ConnectionResetError, EOFError):
+        pass  # the trainer went away (Ctrl-C or kill): nothing left to answer
+    finally:
+        for slot in slots:
+            slot.env.close()
+        conn.close()
+
+
+def _serve(conn: Any, slots: list[_Slot]) -> None:
+    """Answer the trainer's commands until it closes the pipe or says close; an exception is sent back, never hangs."""
+    while True:
+        try:
+            cmd, arg = conn.recv()
+        except EOFError:
+            break
+        try:
+            if not _answer(conn, slots, cmd, arg):
+                break
+        except (BrokenPipeError, ConnectionResetError):
+            raise
+        except Exception as exc:  # the parent raises it with the env's index
+            index = getattr(exc, "slot", None)
+            conn.send(_Failure(index, f"{type(exc).__name__}: {exc}".splitlines()[0]))
+
+
+@dataclass
+class _Failure:
+    """What a worker sends instead of an answer when one of its envs raised."""
+
+    slot: int | None
+    message: str
+
+
+def _each(slots: list[_Slot], fn, args) -> list:
+    out = []
+    for i, (slot, arg) in enumerate(zip(slots, args)):
+        try:
+            out.append(fn(slot, arg))
+        except Exception as exc:
+            exc.slot = i  # type: ignore[attr-defined]
+            raise
+    return out
+
+
+def _answer(conn: Any, slots: list[_Slot], cmd: str, arg: Any) -> bool:
+    """Run one command; False when the worker should stop."""
+    if cmd == "reset":
+        conn.send(_each(slots, lambda s, seed: s.reset(seed), arg))
+    elif cmd == "step":
+        conn.send(_each(slots, lambda s, action: s.step(action), arg))
+    elif cmd == "get_state":
+        conn.send(_each(slots, lambda s, _: s.get_state(), [None] * len(slots)))
+    elif cmd == "set_state":
+        _each(slots, lambda s, state: s.set_state(state), arg)
+        conn.send(True)
+    elif cmd == "close":
+        return False
+    else:
+        raise ValueError(f"unknown worker command '{cmd}'")
+    return True
+
+
+class VecEnv:
+    """Synchronous vector of envs spread over worker processes (env i lives in worker i // per_worker)."""
+
+    def __init__(self, spec: EnvSpec, workers: int, per_worker: int):
+        ctx = mp.get_context("spawn")
+        self.per_worker = per_worker
+        self.conns, self.procs = [], []
+        for _ in range(workers):
+            parent, child = ctx.Pipe()
+            proc = ctx.Process(target=_worker, args=(child, [spec] * per_worker), daemon=True)
+            proc.start()
+            child.close()
+            self.conns.append(parent)
+            self.procs.append(proc)
+
+    @property
+    def num_envs(self) -> int:
+        return len(self.conns) * self.per_worker
+
+    def _call(self, cmd: str, args: list | None = None) -> list:
+        """Send one command to every worker (with its slice of args), gather the answers env by env."""
+        k = self.per_worker
+        for w, conn in enumerate(self.conns):
+            conn.send((cmd, None if args is None else args[w * k : (w + 1) * k]))
+        answers = self._gather()
+        return [item for answer in answers for item in answer]
+
+    def _gather(self) -> list:
+        """Every worker's answer (all read, so none is left in a pipe); then the first failure, if any, is raised."""
+        answers, failure = [], None
+        for w in range(len(self.conns)):
+            try:
+                answers.append(self._recv(w))
+            except WorkerFailed as exc:
+                failure = failure or exc
+        if failure is not None:
+            raise failure
+        return answers
+
+    def _recv(self, w: int) -> Any:
+        """Worker w's answer; its failure (or death) becomes a WorkerFailed naming the env."""
+        try:
+            answer = self.conns[w].recv()
+        except (EOFError, ConnectionResetError):
+            raise WorkerFailed(f"worker {w} (envs {w * self.per_worker}-{(w + 1) * self.per_worker - 1}) died "
+                               f"(exit code {self.procs[w].exitcode})") from None
+        if isinstance(answer, _Failure):
+            env = "" if answer.slot is None else f"env {w * self.per_worker + answer.slot} "
+            raise WorkerFailed(f"{env}in worker {w} failed: {answer.message}")
+        return answer
+
+    def reset(self, seeds: list[int]) -> np.ndarray:
+        return np.stack(self._call("reset", seeds))
+
+    def step(self, actions: np.ndarray) -> list[tuple]:
+        return self._call("step", list(actions))
+
+    def get_states(self) -> list[dict]:
+        return self._call("get_state")
+
+    def set_states(self, states: list[dict]) -> None:
+        k = self.per_worker
+        for w, conn in enumerate(self.conns):
+            conn.send(("set_state", states[w * k : (w + 1) * k]))
+        self._gather()
+
+    def close(self) -> None:
+        for conn in self.conns:
+            try:
+                conn.send(("close", None))
+            except (BrokenPipeError, OSError):
+                pass
+            conn.close()
+        for proc in self.procs:
+            proc.join(timeout=5)
+            if proc.is_alive():
+                proc.terminate()
