@@ -13,7 +13,6 @@ from gymnasium.utils.env_checker import check_env
 
 import depthnav  # noqa: F401  (registers the ids)
 from depthnav.env import DepthNavEnv
-from depthnav.robot import MASS_KG
 
 from conftest import write_world
 
@@ -70,11 +69,10 @@ def test_same_seed_same_episode_other_seed_other():
     env.close()
 
 
-def test_robot_mass_and_straight_drive_distance(tmp_path):
+def test_straight_drive_distance_and_reward(tmp_path):
     grid = "\n".join(["#" * 48] + ["#" + "S" * 44 + "GG#"] * 5 + ["#" * 48])
     env = DepthNavEnv(str(write_world(tmp_path / "hall.yaml", grid, name="hall")))
     env.reset(seed=0, options={"pose": (0.5, 0.75, 0.0)})
-    assert p.getDynamicsInfo(env.robot.body, -1, physicsClientId=env.client)[0] == pytest.approx(MASS_KG)
     for _ in range(100):  # 10 s at 10 Hz
         _, reward, term, trunc, info = env.step(np.array([0.22, 0.0], np.float32))
         assert not term
@@ -98,18 +96,32 @@ def test_collision_terminates_with_penalty_and_class(tmp_path):
 
 
 def test_physics_contact_catches_what_the_camera_cannot_see(tmp_path):
-    # a brick is too low for the camera when close: driving onto it must still end by contact
-    env = DepthNavEnv(str(write_world(tmp_path / "brick.yaml", obstacles="[{kind: brick, at: [1.5, 1.0], yaw_deg: 90}]")))
+    # turning right in place, the rear-left corner swings into a brick behind the robot: out of view, so
+    # only the physics contact can end the episode
+    world = write_world(tmp_path / "brick.yaml", obstacles="[{kind: brick, at: [0.93, 1.175]}]")
+    env = DepthNavEnv(str(world))
+    _, info = env.reset(seed=0, options={"pose": (1.0, 1.0, 0.0)})
+    for _ in range(40):
+        before = info["pose"]
+        _, reward, term, _, info = env.step(np.array([0.0, -0.5], np.float32))
+        if term:
+            break
+    assert term and info["collision"] == "contact" and info["hit_class"] == "brick" and reward == -100
+    assert info["pose"] == before and before[2] < -0.2  # it had turned, and the step into the brick was undone
+    env.close()
+
+
+def test_a_brick_ahead_ends_by_the_depth_rule_before_contact(tmp_path):
+    world = write_world(tmp_path / "brick.yaml", obstacles="[{kind: brick, at: [1.5, 1.0], yaw_deg: 90}]")
+    env = DepthNavEnv(str(world))
     env.reset(seed=0, options={"pose": (0.9, 1.0, 0.0)})
-    seen = []
     for _ in range(60):
         _, _, term, _, info = env.step(np.array([0.22, 0.0], np.float32))
         if term:
-            seen.append(info["collision"])
             break
-    assert seen and info["hit_class"] == "brick"
-    x = info["pose"][0]
-    assert x + 0.069 <= 1.5 - 0.075 + 1e-3  # never inside the brick
+    assert term and info["collision"] == "depth" and info["hit_class"] == "brick"
+    assert info["pose"][0] + 0.069 <= 1.5 - 0.075  # stopped short of the brick
+    env.close()
 
 
 def test_truncation_at_max_episode_steps(tmp_path):

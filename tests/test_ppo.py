@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from depthnav.config import NetworkConfig, PPOConfig
@@ -67,3 +68,48 @@ def test_ppo_learns_a_trivial_continuous_task():
     after = greedy_return()
     assert before < -0.2
     assert after > -0.02, (before, after)  # within ~0.02 m/s and ~0.05 rad/s of the best action
+
+
+def test_collection_bootstraps_a_truncated_episode_from_its_final_observation(tiny_curriculum, tmp_path, monkeypatch):
+    """Inside Trainer.collect: at a step-limit truncation next_values holds V(final obs), not V(reset obs)."""
+    import torch
+
+    from depthnav import train as training
+    from depthnav.config import load_run_config
+    from depthnav.vecenv import VecEnv
+
+    config = load_run_config(tiny_curriculum)  # 10-step episodes: every env truncates in a 16-step rollout
+    captured, finals = {}, {}
+    real_gae, real_step = training.compute_gae, VecEnv.step
+
+    def gae(rewards, values, next_values, terminated, truncated, gamma, lam):
+        captured.update(next_values=next_values.copy(), truncated=truncated.copy(), terminated=terminated.copy())
+        return real_gae(rewards, values, next_values, terminated, truncated, gamma, lam)
+
+    def step(self, actions):
+        results = real_step(self, actions)
+        t = len(finals.setdefault("calls", []))
+        finals["calls"].append(None)
+        for i, r in enumerate(results):
+            if r[5] is not None:
+                finals[(t, i)] = (r[5], r[0])  # final obs, and the reset obs that replaced it
+        return results
+
+    monkeypatch.setattr(training, "compute_gae", gae)
+    monkeypatch.setattr(VecEnv, "step", step)
+    trainer = training.Trainer(config, tmp_path, training.Progress(max_steps=None), lambda r: None)
+    vec = VecEnv(training.env_spec(config, config.stages[0]), trainer.workers, config.ppo.envs_per_worker)
+    try:
+        obs = vec.reset(training.stage_seeds(config, 0, trainer.n_envs))
+        trainer.collect(vec, obs, config.stages[0])
+    finally:
+        vec.close()
+    truncations = [(t, i) for t, i in zip(*np.nonzero(captured["truncated"]))]
+    assert truncations, "the tiny curriculum's 10-step episodes must truncate"
+    with torch.no_grad():
+        for t, i in truncations:
+            final, reset = finals[(t, i)]
+            v_final = trainer.policy.value(torch.from_numpy(final[None])).item()
+            v_reset = trainer.policy.value(torch.from_numpy(reset[None])).item()
+            assert captured["next_values"][t, i] == pytest.approx(v_final, abs=1e-5)
+            assert v_final != pytest.approx(v_reset, abs=1e-7)
