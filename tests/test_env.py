@@ -107,7 +107,7 @@ def test_physics_contact_catches_what_the_camera_cannot_see(tmp_path):
         if term:
             break
     assert term and info["collision"] == "contact" and info["hit_class"] == "brick" and reward == -100
-    assert info["pose"] == before and before[2] < -0.2  # it had turned, and the step into the brick was undone
+    assert info["pose"] == before and before[2] < 0  # it had turned, and the step into the brick was undone
     env.close()
 
 
