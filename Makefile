@@ -3,7 +3,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test train clean
+.PHONY: install test train train-paper clean
 
 install: $(STAMP)
 
@@ -18,7 +18,15 @@ $(STAMP): pyproject.toml
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
+# The navigating policy: the privileged ranges teacher (PPO), then the depth student (DAgger).
+# Each step resumes: an interrupted teacher run continues with `depthnav resume runs/teacher`.
 train: $(STAMP)
+	test -f runs/teacher/summary.json && grep -q '"finished": true' runs/teacher/summary.json || \
+		{ test -d runs/teacher && $(BIN)/depthnav resume runs/teacher || $(BIN)/depthnav train curricula/teacher.yaml --run-dir runs/teacher; }
+	$(BIN)/depthnav distill curricula/student.yaml --run-dir runs/student --teacher runs/teacher/checkpoints/latest.pt --force
+
+# The paper's method as the paper states it (pure PPO from depth, Table 1 values): hours on 2 cores.
+train-paper: $(STAMP)
 	$(BIN)/depthnav train curricula/paper.yaml
 
 clean:
