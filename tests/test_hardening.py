@@ -106,10 +106,18 @@ def test_a_worker_that_cannot_build_its_env_says_why(tmp_path):
 
 
 def test_an_installed_wheel_finds_its_worlds_curricula_and_checkpoints(tmp_path):
+    import shutil
+
     repo = Path(__file__).resolve().parent.parent
-    wheel_dir, target, work = tmp_path / "wheel", tmp_path / "site", tmp_path / "elsewhere"
+    source, wheel_dir, target, work = tmp_path / "src", tmp_path / "wheel", tmp_path / "site", tmp_path / "elsewhere"
     work.mkdir()
-    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", str(repo),
+    source.mkdir()
+    for name in ("pyproject.toml", "README.md", "depthnav", "worlds", "curricula", "checkpoints"):  # build off-tree
+        if (repo / name).is_dir():
+            shutil.copytree(repo / name, source / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy(repo / name, source / name)
+    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", str(source),
                             "-w", str(wheel_dir)], capture_output=True, text=True, timeout=300)
     assert build.returncode == 0, build.stderr
     install = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target),
