@@ -106,12 +106,18 @@ class _Canvas:
             self.rect(self.free, mx + n, my - l, mx + h, my + l, False)
 
 
+def _on_grid(lo: float, hi: float, rng: np.random.Generator) -> float:
+    """A width in [lo, hi], on the 0.2 m cell grid where the range holds a grid value."""
+    w = round(rng.uniform(lo, hi) / CELL_M) * CELL_M
+    return float(min(hi, max(lo, w)))
+
+
 def _width(cfg: GeneratorConfig, rng: np.random.Generator) -> float:
-    return max(cfg.width_m[0], round(rng.uniform(*cfg.width_m) / CELL_M) * CELL_M)
+    return _on_grid(*cfg.width_m, rng)
 
 
 def _narrow(cfg: GeneratorConfig, rng: np.random.Generator) -> float:
-    return max(cfg.narrow_width_m[0], round(rng.uniform(*cfg.narrow_width_m) / CELL_M) * CELL_M)
+    return _on_grid(*cfg.narrow_width_m, rng)
 
 
 def _loop(cfg: GeneratorConfig, rng: np.random.Generator) -> _Canvas:

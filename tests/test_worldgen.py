@@ -47,6 +47,38 @@ def test_every_family_is_solvable_by_the_map_planner(family):
         p.disconnect(client)
 
 
+@pytest.mark.parametrize("family", FAMILIES)
+def test_200_worlds_of_each_family_are_valid_and_every_spawn_reaches_the_goal(family):
+    """An independent check (scipy labelling of the map grown by the robot's radius), not the generator's own."""
+    from scipy import ndimage
+
+    from depthnav.worlds import MAP_RES_M, occupancy_grid, wall_map
+
+    cfg = GeneratorConfig(families=(family,))
+    for index in range(200):
+        spec = generate(cfg, "train", index)  # building the WorldSpec validates it (grid, spawn, goal, obstacles)
+        walls = wall_map(spec.rows, spec.cell_m)
+        poses = [(o.at[0], o.at[1], math.radians(o.yaw_deg)) for o in spec.obstacles]
+        free = occupancy_grid(walls, spec.obstacles, poses, RADIUS_M + 0.05) == 0
+        labels, _ = ndimage.label(free, structure=np.ones((3, 3)))
+        k = int(round(spec.cell_m / MAP_RES_M))
+        cells = lambda ch: np.kron(np.array([[c == ch for c in row] for row in spec.rows[::-1]]), np.ones((k, k), bool))  # noqa: E731
+        spawn, goal = cells("S") & free, cells("G") & free
+        assert spawn.any() and goal.any(), (family, index)
+        assert set(np.unique(labels[spawn])) <= set(np.unique(labels[goal])), (family, index)
+
+
+@pytest.mark.parametrize("lo, hi", [(0.6, 2.5), (0.9, 1.3), (1.05, 1.15)])
+def test_drawn_widths_stay_in_their_range_on_the_cell_grid(lo, hi):
+    from depthnav.worldgen import CELL_M, _width
+
+    rng = np.random.default_rng(0)
+    widths = [_width(GeneratorConfig(width_m=(lo, hi), narrow_width_m=(0.6, 0.6)), rng) for _ in range(300)]
+    assert all(lo - 1e-9 <= w <= hi + 1e-9 for w in widths)
+    on_grid = [w for w in widths if abs(w / CELL_M - round(w / CELL_M)) < 1e-9]
+    assert len(on_grid) >= 0.5 * len(widths) or hi - lo < CELL_M
+
+
 def test_generated_worlds_vary_widths_obstacles_and_surfaces():
     specs = [generate(GeneratorConfig(), "train", i) for i in range(30)]
     assert {s.description.split(";")[0] for s in specs} == set(FAMILIES)
@@ -56,6 +88,19 @@ def test_generated_worlds_vary_widths_obstacles_and_surfaces():
     assert 0.8 <= min(scales) < 0.9 and 1.1 < max(scales) <= 1.2
     assert {o.surface for o in obstacles} >= {"normal", "dark"}
     assert any("D" in s.grid for s in specs) and any("R" in s.grid for s in specs)
+    cfg = GeneratorConfig()
+    faces = dark = reflective = 0
+    for spec in specs:  # wall cells that face the floor: the share in dark and reflective runs
+        grid = np.array([list(r) for r in spec.rows])
+        floor = np.isin(grid, list(".SG"))
+        padded = np.pad(floor, 1)
+        face = ~floor & (padded[:-2, 1:-1] | padded[2:, 1:-1] | padded[1:-1, :-2] | padded[1:-1, 2:])
+        faces, dark, reflective = faces + face.sum(), dark + (grid == "D").sum(), reflective + (grid == "R").sum()
+    assert 0.7 * cfg.dark_wall_rate <= dark / faces <= 1.3 * cfg.dark_wall_rate
+    assert 0.7 * cfg.reflective_wall_rate <= reflective / faces <= 1.3 * cfg.reflective_wall_rate
+    area = sum(np.isin(np.array([list(r) for r in s.rows]), list(".SG")).sum() * s.cell_m**2 for s in specs)
+    per_10m2 = len(obstacles) / area * 10
+    assert 0.6 * cfg.obstacles_per_10m2 <= per_10m2 <= 1.5 * cfg.obstacles_per_10m2  # halls get 1.5x
 
 
 @pytest.mark.parametrize("data, key", [
