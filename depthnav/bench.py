@@ -117,7 +117,31 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
                 rates.append(n / (time.perf_counter() - t))
             env.close()
             result[f"{world}_{path}_steps_per_s"] = float(np.median(rates))
+    result.update(procedural_figures(max(3, steps // 100)))
     return result
+
+
+def procedural_figures(resets: int) -> dict[str, Any]:
+    """Generated worlds: ms per reset onto a new world (generation + PyBullet rebuild), and steps/s of the
+    depth env and of the teacher's ranges env on them (resets included)."""
+    from .config import ObservationConfig
+    from .env import DepthNavEnv
+
+    out: dict[str, Any] = {}
+    for kind in ("depth", "ranges"):
+        env = DepthNavEnv("procedural:train", train=True, observation=ObservationConfig(kind=kind))
+        t = time.perf_counter()
+        for seed in range(resets):
+            env.reset(seed=seed)
+        out[f"procedural_{kind}_reset_ms"] = (time.perf_counter() - t) / resets * 1e3
+        rng, n = np.random.default_rng(0), 20 * resets
+        t = time.perf_counter()
+        for _ in range(n):
+            if any(env.step(np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32))[2:4]):
+                env.reset()
+        out[f"procedural_{kind}_steps_per_s"] = n / (time.perf_counter() - t)
+        env.close()
+    return out
 
 
 def train_figures(curriculum: Path, rollouts: int) -> dict[str, Any]:

@@ -367,7 +367,9 @@ def _print_bench(r: dict) -> None:
     if "sim" in r:
         s = r["sim"]
         console.print("sim (one core, steps/s): " + ", ".join(
-            f"{k.removesuffix('_steps_per_s').replace('_', ' ')} {v:.0f}" for k, v in s.items()))
+            f"{k.removesuffix('_steps_per_s').replace('_', ' ')} {v:.0f}" for k, v in s.items() if k.endswith("_per_s")))
+        console.print("generated world reset (new world): " + ", ".join(
+            f"{k.removeprefix('procedural_').removesuffix('_reset_ms')} {v:.1f} ms" for k, v in s.items() if k.endswith("_ms")))
     if "train" in r:
         t = r["train"]
         console.print(f"train ({t['workers']} workers x {t['envs'] // t['workers']} envs, rollout {t['rollout_steps']}, "

@@ -30,6 +30,8 @@ def test_bench_quick_writes_every_key(tmp_path):
     assert r["deploy"]["peak_rss_mb"] > 10 and r["deploy"]["heavy_modules_loaded"] == "-"
     for world in ("maze", "corridor"):
         assert r["sim"][f"{world}_direct_steps_per_s"] > r["sim"][f"{world}_native_steps_per_s"] > 0
+    assert r["sim"]["procedural_depth_reset_ms"] > 0
+    assert r["sim"]["procedural_ranges_steps_per_s"] > r["sim"]["procedural_depth_steps_per_s"] > 0  # no render
     t = r["train"]
     assert t["collection_steps_per_s"] > 0 and t["update_steps_per_s"] > 0 and t["total_steps_per_s"] > 0
 
