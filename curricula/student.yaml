@@ -5,9 +5,9 @@
 # the validation split (procedural:validation); unseen and the test split are never used here.
 teacher: checkpoints/teacher.pt
 worlds: [maze, corridor, procedural:train]
-rounds: 5
-frames_per_round: 30000
-beta: [1.0, 0.5, 0.25, 0.1, 0.0]
+rounds: 4
+frames_per_round: 25000
+beta: [1.0, 0.5, 0.25, 0.0]
 epochs: 3
 lr: 1.0e-3
 batch_size: 256

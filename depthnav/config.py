@@ -132,8 +132,13 @@ class TaskConfig:
     depth_rule_value: int = 7  # grayscale value counted as "touching"
     depth_rule_fraction: float = 0.05
     action_latency_steps: int = 0  # 1: each command takes effect one control step late (as over a busy link)
+    # A privileged training signal for a teacher (0 = the paper's reward): reward per metre of progress along the
+    # shortest path to the goal region, and a training episode ends (truncated, bootstrapped) at the goal.
+    # The policy never sees the goal; this only breaks the roaming reward's indifference to turning back.
+    progress_reward: float = 0.0
 
     def __post_init__(self) -> None:
+        check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")
         check(self.collision_penalty <= 0, "collision_penalty", f"must be <= 0, got {self.collision_penalty}")
         check(self.max_episode_steps >= 1, "max_episode_steps", f"must be >= 1, got {self.max_episode_steps}")

@@ -153,6 +153,9 @@ class DepthNavEnv(gym.Env):
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
         self.pending = np.zeros(2, np.float32)
+        if self.task.progress_reward > 0:
+            self._goal_distance = self.world.goal_distance(RADIUS_M)
+            self._to_goal = self._distance_to_goal(math.inf)
         obs, _ = self._observe()
         return obs, self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
@@ -181,6 +184,11 @@ class DepthNavEnv(gym.Env):
                  "collision": self.task.collision_penalty if collision else 0.0}
         terminated = collision is not None
         truncated = not terminated and self.steps >= self.task.max_episode_steps
+        if self.task.progress_reward > 0:
+            before_m, self._to_goal = self._to_goal, self._distance_to_goal(self._to_goal)
+            progress = before_m - self._to_goal if math.isfinite(before_m) and math.isfinite(self._to_goal) else 0.0
+            terms["progress"] = self.task.progress_reward * progress
+            truncated = truncated or (not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y))
         return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
 
     # -- internals ------------------------------------------------------------------------------------
@@ -216,6 +224,14 @@ class DepthNavEnv(gym.Env):
             too_near = np.count_nonzero(clean <= self._touch_depth_m) > self.task.depth_rule_fraction * clean.size
         return obs, bool(too_near)
 
+    def _distance_to_goal(self, fallback: float) -> float:
+        """Shortest-path metres to the goal from here (the previous value where the grown map has no path)."""
+        grid, res = self._goal_distance
+        r, c = int(self.robot.pose.y / res), int(self.robot.pose.x / res)
+        inside = 0 <= r < grid.shape[0] and 0 <= c < grid.shape[1]
+        d = float(grid[r, c]) if inside else math.inf
+        return d if math.isfinite(d) else fallback
+
     def _nearest_class(self) -> str:
         best, best_class = math.inf, WALL
         for body, cls in self.world.body_class.items():
@@ -238,7 +254,8 @@ class DepthNavEnv(gym.Env):
         return {"rng": _stringify(rng), "pose": [pose.x, pose.y, pose.yaw], "steps": self.steps,
                 "distance": self.distance, "obstacles": [list(q) for q in self.world.poses],
                 "last_action": [float(a) for a in self.last_action], "pending": [float(a) for a in self.pending],
-                "world": [self.world_index, self.world_episodes], "camera": self._camera_sample()}
+                "world": [self.world_index, self.world_episodes], "camera": self._camera_sample(),
+                "to_goal": getattr(self, "_to_goal", None)}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -250,6 +267,9 @@ class DepthNavEnv(gym.Env):
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
         self.pending = np.array(state.get("pending", [0.0, 0.0]), np.float32)
+        if self.task.progress_reward > 0:
+            self._goal_distance = self.world.goal_distance(RADIUS_M)
+            self._to_goal = state["to_goal"]
         if "camera" in state and state["camera"] != self._camera_sample():
             self._randomize_camera(state["camera"])
 

@@ -41,15 +41,15 @@ class LearnedController:
     name = "learned"
 
     def __init__(self, policy, stochastic: bool = False):
-        import torch
-
-        self.policy, self.stochastic, self.torch = policy, stochastic, torch
+        self.policy, self.stochastic = policy, stochastic  # picklable: eval --workers sends it to each process
 
     def reset(self, env: DepthNavEnv) -> None:
         pass
 
     def act(self, obs: np.ndarray, env: DepthNavEnv) -> np.ndarray:
-        action = self.policy.act(self.torch.from_numpy(obs[None]), deterministic=not self.stochastic)[0]
+        import torch
+
+        action = self.policy.act(torch.from_numpy(obs[None]), deterministic=not self.stochastic)[0]
         return action[0].numpy()
 
 

@@ -244,6 +244,22 @@ class World:
         """uint8 map (row = y / MAP_RES_M, col = x / MAP_RES_M), 1 = occupied, grown by inflate_m."""
         return occupancy_grid(self.static_map, self.spec.obstacles, self.poses, inflate_m)
 
+    def goal_distance(self, inflate_m: float, coarsen: int = 2) -> tuple[np.ndarray, float]:
+        """Shortest-path distance (m) to the goal region over the map grown by inflate_m, on a grid `coarsen`
+        times coarser than the map (inf where unreachable); returns the grid and its cell size."""
+        from skimage.graph import MCP_Geometric
+
+        occ = self.occupancy_map(inflate_m)
+        h, w = (occ.shape[0] // coarsen) * coarsen, (occ.shape[1] // coarsen) * coarsen
+        blocked = occ[:h, :w].reshape(h // coarsen, coarsen, w // coarsen, coarsen).max(axis=(1, 3)) > 0
+        res = MAP_RES_M * coarsen
+        goal = [(r, c) for r in range(blocked.shape[0]) for c in range(blocked.shape[1])
+                if not blocked[r, c] and self.in_goal((c + 0.5) * res, (r + 0.5) * res)]
+        if not goal:
+            return np.full(blocked.shape, np.inf, np.float32), res
+        costs, _ = MCP_Geometric(np.where(blocked, np.inf, 1.0)).find_costs(goal)
+        return (costs * res).astype(np.float32), res
+
     def is_free(self, x: float, y: float, clearance_m: float) -> bool:
         """True when a disc of radius clearance_m at (x, y) touches nothing on the map."""
         rows, cols = self.occupancy.shape

@@ -187,3 +187,23 @@ def test_action_latency_applies_each_command_one_step_late():
     _, _, _, _, second = env.step(np.array([0.0, 0.0], np.float32))
     assert first["command"] == (0.0, 0.0) and second["command"] == pytest.approx((0.2, 0.3))
     env.close()
+
+
+def test_progress_reward_pays_for_the_shortest_path_and_ends_at_the_goal(tmp_path):
+    from depthnav.config import TaskConfig
+
+    env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(progress_reward=10.0))
+    env.reset(seed=0, options={"pose": (0.5, 1.0, 0.0)})  # facing the goal cells on the east side
+    _, reward, _, _, info = env.step(np.array([0.2, 0.0], np.float32))
+    assert info["reward_terms"]["progress"] == pytest.approx(10 * 0.02, abs=0.05 * 10)  # 2 cm nearer (0.05 m grid)
+    for _ in range(200):
+        _, _, term, trunc, info = env.step(np.array([0.2, 0.0], np.float32))
+        if term or trunc:
+            break
+    assert trunc and not term and info["goal_reached"]  # truncated (bootstrapped) at the goal, never a penalty
+    turned = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(progress_reward=10.0))
+    turned.reset(seed=0, options={"pose": (1.5, 1.0, math.pi)})  # driving away from the goal costs
+    total = sum(turned.step(np.array([0.2, 0.0], np.float32))[4]["reward_terms"]["progress"] for _ in range(10))
+    assert total == pytest.approx(-10 * 0.2, abs=1.5)  # 0.2 m further, on a 0.1 m grid
+    env.close()
+    turned.close()
