@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import os
 import random
+import signal
 from pathlib import Path
 from typing import Any
 
@@ -53,21 +54,29 @@ def set_rng_state(state: dict[str, Any]) -> None:
 
 
 def save(path: Path, payload: dict[str, Any]) -> None:
-    """Write atomically: a temp file in the same folder, fsync, os.replace. A kill leaves the old file whole."""
+    """Write atomically: a temp file in the same folder, fsync, os.replace. A kill leaves the old file whole.
+
+    Ctrl-C is held back while the file is written (a KeyboardInterrupt inside torch.save surfaced as the zip
+    writer's RuntimeError, exit 1); it is delivered as soon as the write is done.
+    """
     payload = {"schema": SCHEMA, "version": VERSION,
                "versions": {"depthnav": __version__, "torch": str(torch.__version__)}, **payload}
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with open(tmp, "wb") as f:
-        torch.save(payload, f)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
-    dir_fd = os.open(path.parent, os.O_RDONLY)
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
-        os.fsync(dir_fd)
+        with open(tmp, "wb") as f:
+            torch.save(payload, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+        dir_fd = os.open(path.parent, os.O_RDONLY)
+        try:
+            os.fsync(dir_fd)
+        finally:
+            os.close(dir_fd)
     finally:
-        os.close(dir_fd)
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
 def load(path: Path) -> dict[str, Any]:

@@ -254,3 +254,24 @@ def test_a_test_split_cannot_gate_a_stage(tmp_path):
                           "     target: {metric: validation_success, threshold: 0.5, world: 'procedural:test'}}\n")
     result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(tmp_path / "run")])
     assert result.exit_code == 2 and "validation split only" in result.output
+
+
+def test_ctrl_c_during_a_checkpoint_write_waits_for_the_file(tmp_path, monkeypatch):
+    """A SIGINT raised while torch.save runs is held until the file is whole, then raised as KeyboardInterrupt."""
+    import signal as sig
+
+    real = torch.save
+
+    def interrupted_save(obj, f):
+        sig.raise_signal(sig.SIGINT)  # arrives in the middle of the write
+        real(obj, f)
+
+    monkeypatch.setattr(torch, "save", interrupted_save)
+    monkeypatch.setattr(sig, "getsignal", sig.getsignal)
+    previous = sig.signal(sig.SIGINT, sig.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ckpt.save(tmp_path / "c.pt", {"x": torch.ones(3)})
+    finally:
+        sig.signal(sig.SIGINT, previous)
+    assert torch.equal(ckpt.load(tmp_path / "c.pt")["x"], torch.ones(3))
