@@ -29,7 +29,7 @@ import math
 import cv2
 import numpy as np
 
-from .config import FAMILIES, GeneratorConfig
+from .config import GeneratorConfig
 from .worlds import MAP_RES_M, OBSTACLE_CLASSES, ObstacleSpec, WorldSpec, occupancy_grid, wall_map
 
 SPLITS = {"train": 0, "validation": 1, "test": 2}
