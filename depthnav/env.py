@@ -4,14 +4,18 @@ Reward (named terms in info["reward_terms"]): ``collision`` = -100 on a collisio
 v / (|w| + 0.1). Collision is either the paper's depth rule (more than 5% of the artefact-free
 frame's pixels at grayscale <= 7, i.e. within ~0.2 m) or a PyBullet contact; info["collision"] says
 which fired ("depth" first when both). A collision terminates and does not bootstrap; reaching
-max_episode_steps truncates.
+max_episode_steps truncates. The depth rule reads the clean frame, as the paper's Gazebo camera had
+no holes: a hole (0) would otherwise count as "touching" on every dark wall.
 
 With ``observation.kind: ranges`` (the privileged teacher) nothing is rendered: the observation is the
 ground-truth ranges over the camera's field (ranges.py) and the previous action, and the depth rule
 reads those ranges instead of a frame: more than 5% of the rays with an optical-axis depth within the
 rule's 0.2 m, the column-wise form of the pixel rule. Either kind offers `privileged_obs()`, the
-teacher's observation of the current state, for distillation. The depth rule reads the clean frame, as the paper's Gazebo camera had
-no holes: a hole (0) would otherwise count as "touching" on every dark wall.
+teacher's observation of the current state, for distillation.
+
+``world: procedural:<split>`` draws generated worlds (worldgen.py); training may randomize the sensor per
+episode (camera.randomize) and delay commands by a step (task.action_latency_steps); task.progress_reward
+adds a privileged shortest-path progress term for a teacher.
 """
 
 from __future__ import annotations
