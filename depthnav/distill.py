@@ -145,25 +145,15 @@ def _env(config: DistillConfig, world: str, teacher_obs: ObservationConfig, trai
                        observation=replace(teacher_obs, kind="depth"), generator=config.generator)
 
 
-def _validate(args: tuple) -> list[dict]:
-    """Evaluate the student on a slice of the validation episodes (deterministic, identical for every round)."""
-    config, student_state, seeds = args
-    from .evaluate import LearnedController, EvalSetup, run_episode
+def _validate(config: DistillConfig, student: ActorCritic) -> list[str]:
+    """Outcomes of the student on the validation episodes (seeds 0.., deterministic, the same every round)."""
+    from .evaluate import EvalSetup, LearnedController, evaluate
 
-    torch.set_num_threads(1)
-    student = ActorCritic(config.network, student_state["shape"], config.task.v_max, config.task.w_max)
-    student.load_state_dict(student_state["weights"])
-    student.eval()
     steps = int(round(config.validation_time_s * config.task.control_hz))
     setup = EvalSetup(config.camera, config.preprocess, replace(config.task, max_episode_steps=steps))
-    from .env import DepthNavEnv
-
-    env = DepthNavEnv(config.validation_world, setup.camera, setup.preprocess, setup.task, train=False,
-                      generator=config.generator)
-    controller = LearnedController(student)
-    out = [{"seed": s, "outcome": run_episode(env, controller, s).outcome} for s in seeds]
-    env.close()
-    return out
+    results, _ = evaluate(config.validation_world, LearnedController(student), setup, config.validation_episodes,
+                          seed=0, workers=config.workers)
+    return [r.outcome for r in results]
 
 
 # -- the loop ---------------------------------------------------------------------------------------------
@@ -194,7 +184,6 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
     rows = []
     best = -1.0
     ctx = mp.get_context("spawn")
-    val_seeds = list(range(config.validation_episodes))
     with ctx.Pool(config.workers) as pool:
         for rnd in range(config.rounds):
             started = time.perf_counter()
@@ -212,13 +201,11 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
             t0 = time.perf_counter()
             loss = _fit(student, optimizer, np.concatenate(data_obs), np.concatenate(data_act), config)
             fit_s = time.perf_counter() - t0
-            state = {"shape": shape, "weights": student.state_dict()}
             t0 = time.perf_counter()
-            chunks = [val_seeds[w :: config.workers] for w in range(config.workers)]
-            outcomes = [o for part in pool.map(_validate, [(config, state, c) for c in chunks]) for o in part]
+            outcomes = _validate(config, student)
             val_s = time.perf_counter() - t0
-            success = float(np.mean([o["outcome"] == "success" for o in outcomes]))
-            collision = float(np.mean([o["outcome"] == "collision" for o in outcomes]))
+            success = float(np.mean([o == "success" for o in outcomes]))
+            collision = float(np.mean([o == "collision" for o in outcomes]))
             row = {"round": rnd, "beta": beta, "frames": int(sum(len(a) for a in data_act)), "episodes": episodes,
                    "collision_episodes": collisions, "loss": round(loss, 6), "val_success": success,
                    "val_collision": collision, "collect_s": round(collect_s, 1), "fit_s": round(fit_s, 1),
