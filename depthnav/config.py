@@ -157,8 +157,13 @@ class ObservationConfig:
     fov_deg: float = 87.0  # the camera's horizontal field: the teacher sees only what the camera sees
     max_range_m: float = 4.0
     last_action: bool = True  # ranges: append the previous (v, w), scaled to [0, 1] x [-1, 1]
+    # temporal context (history.py): the observations of steps t, t-S, ..., t-(K-1)S stacked, newest first
+    history: int = 1  # K
+    history_stride: int = 1  # S, in control steps
 
     def __post_init__(self) -> None:
+        check(1 <= self.history <= 8, "history", f"must be in [1, 8] frames, got {self.history}")
+        check(1 <= self.history_stride <= 20, "history_stride", f"must be in [1, 20] steps, got {self.history_stride}")
         check(self.rays >= 2, "rays", f"must be >= 2, got {self.rays}")
         check(0 < self.fov_deg <= 360, "fov_deg", f"must be in (0, 360] degrees, got {self.fov_deg}")
         check(0.5 <= self.max_range_m <= 12, "max_range_m", f"must be in [0.5, 12] m, got {self.max_range_m}")

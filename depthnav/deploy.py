@@ -6,6 +6,10 @@ the contract stores, then the ONNX actor returns (v, w) already inside the robot
 
     nav = Navigator.from_export("export/")
     v, w = nav.act(depth_frame_uint16_mm)   # e.g. a RealSense D455 frame, 0 = no data
+
+A policy trained with temporal context (contract "history") gets the same stack of recent frames the
+env built in training: the Navigator keeps them (depthnav.history), one frame per control step; call
+`reset()` when the robot starts a new run.
 """
 
 from __future__ import annotations
@@ -19,6 +23,7 @@ import numpy as np
 import onnxruntime as ort
 
 from .errors import FrameError, RunDirError
+from .history import History
 from .preprocess import Pipeline, PipelineParams
 
 CONTRACT = "contract.json"
@@ -63,6 +68,8 @@ class Navigator:
         self.input_name = contract["model"]["input"]
         self.depth_scale_m = contract["sensor"]["depth_units_m"]
         self.aspect = contract["camera"]["width"] / contract["camera"]["height"]
+        history = contract.get("history", {"frames": 1, "stride": 1})  # contracts before temporal context
+        self.history = History(history["frames"], history["stride"])
         limits = contract["limits"]
         self.low = np.array([0.0, -limits["w_max"]], np.float32)
         self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
@@ -71,8 +78,12 @@ class Navigator:
     def from_export(cls, folder: str | Path, quantized: bool = False, threads: int = 1) -> "Navigator":
         return cls(read_contract(Path(folder)), Path(folder), quantized, threads)
 
+    def reset(self) -> None:
+        """Forget the recent frames (a new run starts)."""
+        self.history.ring.clear()
+
     def observe(self, frame: np.ndarray) -> np.ndarray:
-        """Check a raw frame and preprocess it into the model's input (1 x 1 x 27 x 64)."""
+        """Check a raw frame, preprocess it and stack it with the recent ones into the model's input (1 x K x 27 x 64)."""
         if not isinstance(frame, np.ndarray) or frame.ndim != 2:
             raise FrameError(f"expected a 2-D depth frame (H x W), got shape {getattr(frame, 'shape', None)}")
         if frame.dtype != np.uint16:
@@ -83,7 +94,7 @@ class Navigator:
         if not frame.any():
             raise FrameError("frame is all holes (no depth data): refusing to produce a command")
         depth_m = frame.astype(np.float32) * np.float32(self.depth_scale_m)
-        return self.pipeline(depth_m)[None].astype(np.float32)
+        return self.history.push(self.pipeline(depth_m).astype(np.float32))[None]
 
     def act(self, frame: np.ndarray) -> tuple[float, float]:
         """(v m/s, w rad/s) for one raw frame."""

@@ -68,11 +68,13 @@ class DistillConfig:
             check(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
         check(self.lr > 0 and self.student_std > 0, "lr", "lr and student_std must be > 0")
 
-    def student_run_config(self) -> RunConfig:
-        """The RunConfig stored in the student's checkpoint: depth observation, the paper's network."""
+    def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
+        """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
+        context (history frames and stride: it imitates from the same span of time), the paper's network."""
         stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
                             generator=self.generator)
-        return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera,
+        observation = ObservationConfig(history=teacher_obs.history, history_stride=teacher_obs.history_stride)
+        return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera, observation=observation,
                          preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps))
 
 
@@ -142,15 +144,15 @@ def _env(config: DistillConfig, world: str, teacher_obs: ObservationConfig, trai
     task = replace(config.task, max_episode_steps=config.episode_steps)
     # the depth env also carries the teacher's range sensor (privileged_obs) with the teacher's settings
     return DepthNavEnv(world, config.camera, config.preprocess, task, train=train,
-                       observation=replace(teacher_obs, kind="depth"), generator=config.generator)
+                       observation=replace(teacher_obs, kind="depth"), generator=config.generator, privileged=True)
 
 
-def _validate(config: DistillConfig, student: ActorCritic) -> list[str]:
+def _validate(config: DistillConfig, student: ActorCritic, observation: ObservationConfig) -> list[str]:
     """Outcomes of the student on the validation episodes (seeds 0.., deterministic, the same every round)."""
     from .evaluate import EvalSetup, LearnedController, evaluate
 
     steps = int(round(config.validation_time_s * config.task.control_hz))
-    setup = EvalSetup(config.camera, config.preprocess, replace(config.task, max_episode_steps=steps))
+    setup = EvalSetup(config.camera, config.preprocess, replace(config.task, max_episode_steps=steps), observation)
     results, _ = evaluate(config.validation_world, LearnedController(student), setup, config.validation_episodes,
                           seed=0, workers=config.workers)
     return [r.outcome for r in results]
@@ -172,7 +174,7 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
     run_dir.mkdir(parents=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
     torch.manual_seed(config.seed)
-    student_config = config.student_run_config()
+    student_config = config.student_run_config(tconfig.observation)
     probe = _env(config, config.worlds[0], tconfig.observation, train=False)
     shape = probe.observation_space.shape
     probe.close()
@@ -202,7 +204,7 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
             loss = _fit(student, optimizer, np.concatenate(data_obs), np.concatenate(data_act), config)
             fit_s = time.perf_counter() - t0
             t0 = time.perf_counter()
-            outcomes = _validate(config, student)
+            outcomes = _validate(config, student, student_config.observation)
             val_s = time.perf_counter() - t0
             success = float(np.mean([o == "success" for o in outcomes]))
             collision = float(np.mean([o == "collision" for o in outcomes]))

@@ -31,6 +31,7 @@ from .quiet_pybullet import p
 from .camera import DepthCamera, apply_artefacts, render_size
 from .config import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
 from .preprocess import Pipeline, PipelineParams
+from .history import History
 from .ranges import RangeSensor
 from .robot import RADIUS_M, Pose, Robot
 from .worlds import WALL, World, WorldSpec, load_world_spec
@@ -56,7 +57,7 @@ class DepthNavEnv(gym.Env):
     def __init__(self, world: str = "maze", camera: CameraConfig | None = None,
                  preprocess: PreprocessConfig | None = None, task: TaskConfig | None = None, train: bool = False,
                  observation: ObservationConfig | None = None, generator: GeneratorConfig | None = None,
-                 normalized_actions: bool = False):
+                 normalized_actions: bool = False, privileged: bool = False):
         self.camera_config = camera or CameraConfig()
         self.observation = observation or ObservationConfig()
         self.preprocess_config = preprocess or PreprocessConfig()
@@ -69,12 +70,17 @@ class DepthNavEnv(gym.Env):
         self._build(generate(self.generator, self.split, 0) if self.split else load_world_spec(world))
         self.pipeline = Pipeline(pipeline_params(self.camera_config, self.preprocess_config))
         self.range_sensor = RangeSensor(self.observation, self.camera_config)
-        if self.observation.kind == "ranges":
-            low_r, high_r = self.privileged_bounds()
+        obs_cfg = self.observation
+        self.history = History(obs_cfg.history, obs_cfg.history_stride)
+        # privileged=True (distillation) keeps the teacher's stacked observation beside a depth env's own
+        self.privileged = privileged and obs_cfg.kind == "depth"
+        self.privileged_history = History(obs_cfg.history, obs_cfg.history_stride)
+        if obs_cfg.kind == "ranges":
+            low_r, high_r = (np.tile(b, obs_cfg.history) for b in self.privileged_bounds())
             self.observation_space = gym.spaces.Box(low_r, high_r, None, np.float32)
         else:
             low, high = self.pipeline.bounds
-            shape = self.pipeline.output_shape(self.camera.height, self.camera.width)
+            shape = self.history.shape(self.pipeline.output_shape(self.camera.height, self.camera.width))
             self.observation_space = gym.spaces.Box(low, high, shape, np.float32)
         # physical (v, w) for the project's trainer, export and runtime; [-1, 1]^2 for generic RL libraries
         # (SB3's Gaussian with std 1 saturates on physical bounds and drives bang-bang)
@@ -160,8 +166,8 @@ class DepthNavEnv(gym.Env):
         if self.task.progress_reward > 0:
             self._goal_distance = self.world.goal_distance(RADIUS_M)
             self._to_goal = self._distance_to_goal(math.inf)
-        obs, _ = self._observe()
-        return obs, self._info(None, None, {"motion": 0.0, "collision": 0.0})
+        single, _ = self._observe()
+        return self._stack(single, fresh=True), self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
         if not np.all(np.isfinite(np.asarray(action, np.float64))):
@@ -178,7 +184,8 @@ class DepthNavEnv(gym.Env):
         hit = self.robot.drive(v, w, self.dt)
         self.steps += 1
         self.distance += math.hypot(self.robot.pose.x - before.x, self.robot.pose.y - before.y)
-        obs, too_near = self._observe()
+        single, too_near = self._observe()
+        obs = self._stack(single, fresh=False)
         collision, hit_class = None, None
         if too_near:
             collision, hit_class = "depth", self._nearest_class()
@@ -203,8 +210,18 @@ class DepthNavEnv(gym.Env):
             low, high = np.concatenate([low, [0.0, -1.0]]), np.concatenate([high, [1.0, 1.0]])
         return low.astype(np.float32), high.astype(np.float32)
 
-    def privileged_obs(self, ranges: np.ndarray | None = None) -> np.ndarray:
-        """The teacher's observation now: ranges / max range, then the previous (v / v_max, w / w_max)."""
+    def privileged_obs(self) -> np.ndarray:
+        """The teacher's observation of the current state (stacked as the observation config says)."""
+        if self.observation.kind == "ranges":
+            return self._obs
+        if self.privileged:
+            return self._privileged
+        if self.observation.history > 1:
+            raise RuntimeError("a depth env with history keeps the teacher's stack only when built with privileged=True")
+        return self._privileged_single()
+
+    def _privileged_single(self, ranges: np.ndarray | None = None) -> np.ndarray:
+        """One step's teacher observation: ranges / max range, then the previous (v / v_max, w / w_max)."""
         if ranges is None:
             ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
         obs = ranges / self.observation.max_range_m
@@ -218,7 +235,7 @@ class DepthNavEnv(gym.Env):
             ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
             near = np.count_nonzero(self.range_sensor.planar(ranges) <= self._touch_depth_m)
             too_near = self.task.depth_rule and near > self.task.depth_rule_fraction * ranges.size
-            return self.privileged_obs(ranges), bool(too_near)
+            return self._privileged_single(ranges), bool(too_near)
         clean, mask = self.camera.render(self.robot.pose)
         depth = apply_artefacts(clean, mask, self.camera.special, self.episode_camera, self.np_random)
         self.last_clean, self.last_depth = clean, depth
@@ -227,6 +244,14 @@ class DepthNavEnv(gym.Env):
         if self.task.depth_rule:
             too_near = np.count_nonzero(clean <= self._touch_depth_m) > self.task.depth_rule_fraction * clean.size
         return obs, bool(too_near)
+
+    def _stack(self, single: np.ndarray, fresh: bool) -> np.ndarray:
+        """The policy's observation from this step's single one (history.py); also the teacher's, if kept."""
+        self._obs = (self.history.reset if fresh else self.history.push)(single)
+        if self.privileged:
+            priv = self._privileged_single()
+            self._privileged = (self.privileged_history.reset if fresh else self.privileged_history.push)(priv)
+        return self._obs
 
     def _distance_to_goal(self, fallback: float) -> float:
         """Shortest-path metres to the goal from here (the previous value where the grown map has no path)."""
@@ -259,7 +284,8 @@ class DepthNavEnv(gym.Env):
                 "distance": self.distance, "obstacles": [list(q) for q in self.world.poses],
                 "last_action": [float(a) for a in self.last_action], "pending": [float(a) for a in self.pending],
                 "world": [self.world_index, self.world_episodes], "camera": self._camera_sample(),
-                "to_goal": getattr(self, "_to_goal", None)}
+                "to_goal": getattr(self, "_to_goal", None), "history": self.history.get_state(),
+                "privileged_history": self.privileged_history.get_state()}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -276,6 +302,12 @@ class DepthNavEnv(gym.Env):
             self._to_goal = state["to_goal"]
         if "camera" in state and state["camera"] != self._camera_sample():
             self._randomize_camera(state["camera"])
+        if state.get("history"):
+            self.history.set_state(state["history"])
+            self._obs = self.history.stacked()
+        if self.privileged and state.get("privileged_history"):
+            self.privileged_history.set_state(state["privileged_history"])
+            self._privileged = self.privileged_history.stacked()
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):

@@ -49,7 +49,7 @@ def prepare_folder(out: Path, force: bool) -> None:
 def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int, seed: int) -> np.ndarray:
     """Raw native D455 frames (uint16 mm) from the policy driving in the simulator."""
     camera = replace(config.camera, render="native")
-    env = DepthNavEnv(world, camera, config.preprocess, config.task, train=False)
+    env = DepthNavEnv(world, camera, config.preprocess, config.task, train=False, observation=config.observation)
     obs, _ = env.reset(seed=seed)
     frames = []
     for _ in range(count):
@@ -107,6 +107,8 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
                    "tilt_down_deg": cam.tilt_deg},
         "limits": {"v_max": config.task.v_max, "w_max": config.task.w_max},
         "control_hz": config.task.control_hz,
+        # the model's input stacks the preprocessed frames of steps t, t-stride, ... (newest first, history.py)
+        "history": {"frames": config.observation.history, "stride": config.observation.history_stride},
         "source": {"checkpoint": str(checkpoint), "sha256": sha256(checkpoint)},
     }
     return json.loads(json.dumps(contract))  # exactly what contract.json will hold (tuples become lists)

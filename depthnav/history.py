@@ -1,0 +1,57 @@
+"""Temporal context: the last few observations stacked into one (issue 10, step 4).
+
+An 87 deg camera loses a corner or an obstacle from view while passing it; a memoryless policy then
+turns back or clips it. `observation.history: K` with `history_stride: S` stacks the observations of
+steps t, t-S, ..., t-(K-1)S, newest first, along the first axis: depth frames become K channels of
+the CNN's input, the teacher's range vectors are concatenated. Before the episode has that many
+steps, the oldest slots repeat the first observation (as at reset). With K = 1 this is the identity.
+
+Used by the env (training, eval) and by the torch-free runtime (deploy.Navigator), so the robot sees
+exactly the stack the policy was trained on.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+
+import numpy as np
+
+
+class History:
+    """A ring of the last (K - 1) * S + 1 observations; `push` returns the stacked observation."""
+
+    def __init__(self, frames: int = 1, stride: int = 1):
+        if frames < 1 or stride < 1:
+            raise ValueError(f"history needs frames >= 1 and stride >= 1, got {frames} and {stride}")
+        self.frames, self.stride = frames, stride
+        self.ring: deque[np.ndarray] = deque(maxlen=(frames - 1) * stride + 1)
+
+    def shape(self, single: tuple[int, ...]) -> tuple[int, ...]:
+        """The stacked shape for one observation of shape `single`."""
+        return (single[0] * self.frames, *single[1:])
+
+    def reset(self, obs: np.ndarray) -> np.ndarray:
+        self.ring.clear()
+        return self.push(obs)
+
+    def push(self, obs: np.ndarray) -> np.ndarray:
+        if not self.ring:
+            self.ring.extend([obs] * self.ring.maxlen)
+        else:
+            self.ring.append(obs)
+        return self.stacked()
+
+    def stacked(self) -> np.ndarray:
+        """The current stacked observation."""
+        if self.frames == 1:
+            return self.ring[-1]
+        newest_first = [self.ring[-1 - i * self.stride] for i in range(self.frames)]
+        return np.concatenate(newest_first, axis=0)
+
+    # exact resume: plain lists (torch.load(weights_only=True) reads them)
+    def get_state(self) -> list:
+        return [o.tolist() for o in self.ring]
+
+    def set_state(self, state: list, dtype: type = np.float32) -> None:
+        self.ring.clear()
+        self.ring.extend(np.asarray(o, dtype) for o in state)
