@@ -94,29 +94,38 @@ def deploy_figures(export_dir: Path, calls: int) -> dict[str, Any]:
             "heavy_modules_loaded": mods}
 
 
-def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze", "corridor")) -> dict[str, Any]:
-    """Env steps/s (physics + render + pipeline, resets included) on one core, per world and render path."""
+def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze", "corridor", "procedural:train")
+                ) -> dict[str, Any]:
+    """Env steps/s (contact + render + pipeline, resets included) on one core, per world, render path and
+    backend: PyBullet direct, the fast backend (fastsim.py) and PyBullet native, measured in turns (three
+    rounds each, medians) so the fast/PyBullet ratio holds on a noisy machine."""
     from dataclasses import replace
 
     from .config import CameraConfig
     from .env import DepthNavEnv
 
-    result = {}
+    result: dict[str, Any] = {}
     for world in worlds:
-        for path, n in (("direct", steps), ("native", native_steps)):
-            env = DepthNavEnv(world, replace(CameraConfig(), render=path), train=True)
+        name = world.replace("procedural:", "procedural_")
+        runs = {"direct": (DepthNavEnv(world, CameraConfig(), train=True), steps),
+                "fast": (DepthNavEnv(world, CameraConfig(), train=True, sim="fast"), steps),
+                "native": (DepthNavEnv(world, replace(CameraConfig(), render="native"), train=True), native_steps)}
+        rates: dict[str, list[float]] = {k: [] for k in runs}
+        for env, _ in runs.values():
             env.reset(seed=0)
-            rng = np.random.default_rng(0)
-            rates = []
-            for _ in range(3):
+        for _ in range(3):
+            for key, (env, n) in runs.items():
+                rng = np.random.default_rng(0)
                 t = time.perf_counter()
                 for _ in range(n):
                     action = np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32)
                     if any(env.step(action)[2:4]):
                         env.reset()
-                rates.append(n / (time.perf_counter() - t))
+                rates[key].append(n / (time.perf_counter() - t))
+        for key, (env, _) in runs.items():
             env.close()
-            result[f"{world}_{path}_steps_per_s"] = float(np.median(rates))
+            result[f"{name}_{key}_steps_per_s"] = float(np.median(rates[key]))
+        result[f"{name}_fast_vs_pybullet"] = result[f"{name}_fast_steps_per_s"] / result[f"{name}_direct_steps_per_s"]
     result.update(procedural_figures(max(3, steps // 100)))
     return result
 

@@ -158,7 +158,7 @@ def distill(
 @cli_errors
 def eval_(
     world: Annotated[str, typer.Option(help="world name or YAML path")] = "unseen",
-    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/paper.pt, else the newest run's best)")] = None,
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/student.pt, else checkpoints/paper.pt)")] = None,
     episodes: Annotated[int, typer.Option(min=1, help="episodes (identical spawns for every policy)")] = 50,
     seed: Annotated[int, typer.Option(help="episode i uses seed + i")] = 10_000,
     policy: Annotated[str, typer.Option(help="learned | reactive | map")] = "learned",
@@ -171,6 +171,7 @@ def eval_(
     export_dir: Annotated[Optional[Path], typer.Option("--export", help="export folder for --replay")] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task config, e.g. preprocess.inpaint=false")] = None,
     workers: Annotated[int, typer.Option(min=1, help="processes to spread the episodes over (results identical to 1)")] = 1,
+    sim: Annotated[str, typer.Option(help="simulation backend: pybullet (the reference) | fast (ray casting)")] = "pybullet",
 ) -> None:
     """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
     if replay is not None:
@@ -181,6 +182,8 @@ def eval_(
 
     if policy not in ("learned", "reactive", "map"):
         raise typer.BadParameter(f"expected learned, reactive or map, got '{policy}'", param_hint="--policy")
+    if sim not in ("pybullet", "fast"):
+        raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
     check_world(world)  # unknown world: a clear error before anything runs
     model, config, source = None, None, None
     if policy == "learned" or checkpoint is not None:
@@ -188,7 +191,7 @@ def eval_(
         model, config, _ = load_policy(source)
     if set_:
         config = ev.override(config, set_)
-    setup = ev.eval_setup(config, time_limit)
+    setup = ev.eval_setup(config, time_limit, sim)
     controller = ev.make_controller(policy, setup, model, stochastic)
     recorder = None
     if video is not None:
@@ -202,7 +205,7 @@ def eval_(
         results, timing = ev.evaluate(world, controller, setup, episodes, seed, lambda i: bar.update(task, completed=i),
                                       recorder.on_step if recorder else None, workers)
     report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
-                                    "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic,
+                                    "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic, "sim": sim,
                                     "overrides": list(set_ or []), **timing})
     _print_report(report)
     if json_path:
@@ -290,14 +293,19 @@ def ssim_check(
     seed: Annotated[int, typer.Option(help="seed of the poses")] = 0,
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write the figures as JSON")] = None,
     png: Annotated[Optional[Path], typer.Option(help="PNG of one frame through every pipeline stage")] = None,
+    sim: Annotated[str, typer.Option(help="fast: also validate the fast backend against PyBullet (depth, contacts)")] = "pybullet",
+    poses: Annotated[int, typer.Option(min=1, help="--sim fast: random poses for the depth comparison (x20 for contacts)")] = 500,
 ) -> None:
     """Does downsampled depth keep the scene's structure (SSIM), and may the fast render stand in?"""
     from rich.table import Table
 
     from .ssim import ssim_check as run, stages_png
-    from .worlds import load_world_spec
 
-    load_world_spec(world)
+    from .worldgen import check_world
+
+    if sim not in ("pybullet", "fast"):
+        raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
+    check_world(world)
     with console.status(f"rendering {frames} native frames in {world} ..."):
         report, stages = run(world, frames, seed)
     table = Table(title=f"SSIM on {world}, {frames} frames (paper: 0.9547 original vs resized)")
@@ -307,6 +315,17 @@ def ssim_check(
         r = report[key]
         table.add_row(label, f"{r['mean']:.4f}", f"{r['min']:.4f}", f"{r['max']:.4f}")
     console.print(table)
+    if sim == "fast":
+        from .ssim import backend_agreement, contact_agreement
+
+        with console.status(f"fast backend vs PyBullet: {poses} frames, {20 * poses} contact poses ..."):
+            report["fast_vs_pybullet"] = {"depth": backend_agreement(world, poses, seed),
+                                          "contact": contact_agreement(world, 20 * poses, seed)}
+        d, c = report["fast_vs_pybullet"]["depth"], report["fast_vs_pybullet"]["contact"]
+        console.print(f"fast vs PyBullet on {poses} poses: {d['pixels_within_1cm']:.2%} of pixels within 1 cm, SSIM mean "
+                      f"{d['ssim_mean']:.4f} (min {d['ssim_min']:.4f}), surface mask {d['surface_mask_agreement']:.2%}; "
+                      f"contacts agree on {c['agreement']:.2%} of {c['poses']} poses ({c['disagreements_beyond_5mm']} "
+                      f"disagreements beyond 5 mm of touching)", highlight=False)
     if json_path:
         import json
 
@@ -368,6 +387,8 @@ def _print_bench(r: dict) -> None:
         s = r["sim"]
         console.print("sim (one core, steps/s): " + ", ".join(
             f"{k.removesuffix('_steps_per_s').replace('_', ' ')} {v:.0f}" for k, v in s.items() if k.endswith("_per_s")))
+        console.print("fast backend / PyBullet direct (same run): " + ", ".join(
+            f"{k.removesuffix('_fast_vs_pybullet')} {v:.1f}x" for k, v in s.items() if k.endswith("_fast_vs_pybullet")))
         console.print("generated world reset (new world): " + ", ".join(
             f"{k.removeprefix('procedural_').removesuffix('_reset_ms')} {v:.1f} ms" for k, v in s.items() if k.endswith("_ms")))
     if "train" in r:

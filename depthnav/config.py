@@ -291,6 +291,7 @@ class StageConfig:
     target: Optional[TargetConfig] = None
     max_episode_steps: Optional[int] = None  # overrides task.max_episode_steps in this stage
     generator: Optional[GeneratorConfig] = None  # world procedural:<split>: the generator's parameters (default if unset)
+    sim: Literal["pybullet", "fast"] = "pybullet"  # the simulation backend (fastsim.py: ray casting, validated against PyBullet)
 
     def __post_init__(self) -> None:
         check(self.max_episodes is not None or self.max_steps is not None, "max_steps",

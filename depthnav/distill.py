@@ -21,7 +21,7 @@ import multiprocessing as mp
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Callable, Literal, Optional
 
 import numpy as np
 import torch
@@ -52,6 +52,7 @@ class DistillConfig:
     validation_time_s: float = 180.0
     workers: int = 2
     threads: int = 2
+    sim: Literal["pybullet", "fast"] = "pybullet"  # backend of collection and validation (fastsim.py)
     seed: int = 0
     network: NetworkConfig = field(default_factory=NetworkConfig)
     camera: CameraConfig = field(default_factory=CameraConfig)
@@ -144,7 +145,8 @@ def _env(config: DistillConfig, world: str, teacher_obs: ObservationConfig, trai
     task = replace(config.task, max_episode_steps=config.episode_steps)
     # the depth env also carries the teacher's range sensor (privileged_obs) with the teacher's settings
     return DepthNavEnv(world, config.camera, config.preprocess, task, train=train,
-                       observation=replace(teacher_obs, kind="depth"), generator=config.generator, privileged=True)
+                       observation=replace(teacher_obs, kind="depth"), generator=config.generator, privileged=True,
+                       sim=config.sim)
 
 
 def _validate(config: DistillConfig, student: ActorCritic, observation: ObservationConfig) -> list[str]:
@@ -152,7 +154,8 @@ def _validate(config: DistillConfig, student: ActorCritic, observation: Observat
     from .evaluate import EvalSetup, LearnedController, evaluate
 
     steps = int(round(config.validation_time_s * config.task.control_hz))
-    setup = EvalSetup(config.camera, config.preprocess, replace(config.task, max_episode_steps=steps), observation)
+    setup = EvalSetup(config.camera, config.preprocess, replace(config.task, max_episode_steps=steps), observation,
+                      config.sim)
     results, _ = evaluate(config.validation_world, LearnedController(student), setup, config.validation_episodes,
                           seed=0, workers=config.workers)
     return [r.outcome for r in results]

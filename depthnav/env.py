@@ -31,12 +31,14 @@ from .quiet_pybullet import p
 from .camera import DepthCamera, apply_artefacts, render_size
 from .config import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
 from .preprocess import Pipeline, PipelineParams
+from .fastsim import FastCamera, FastRobot, nearest_class
 from .history import History
 from .ranges import RangeSensor
 from .robot import RADIUS_M, Pose, Robot
 from .worlds import WALL, World, WorldSpec, load_world_spec
 from .worldgen import GeneratorConfig, generate, split_of
 
+SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
 
 
@@ -57,12 +59,15 @@ class DepthNavEnv(gym.Env):
     def __init__(self, world: str = "maze", camera: CameraConfig | None = None,
                  preprocess: PreprocessConfig | None = None, task: TaskConfig | None = None, train: bool = False,
                  observation: ObservationConfig | None = None, generator: GeneratorConfig | None = None,
-                 normalized_actions: bool = False, privileged: bool = False):
+                 normalized_actions: bool = False, privileged: bool = False, sim: str = "pybullet"):
         self.camera_config = camera or CameraConfig()
         self.observation = observation or ObservationConfig()
         self.preprocess_config = preprocess or PreprocessConfig()
         self.task = task or TaskConfig()
         self.train = train
+        if sim not in SIMS:
+            raise ValueError(f"sim must be one of {', '.join(SIMS)}, got {sim!r}")
+        self.sim = sim
         self.client = p.connect(p.DIRECT)
         self.split = split_of(world)  # procedural:<split>, else None
         self.generator = generator or GeneratorConfig()
@@ -114,8 +119,7 @@ class DepthNavEnv(gym.Env):
         tilt, height, hfov, holes, noise = sample
         self.episode_camera = replace(cam, tilt_deg=tilt, mount_height_m=height, hfov_deg=hfov,
                                       artefacts=replace(cam.artefacts, surface_hole_prob=holes, noise_coeff=noise))
-        self.camera = DepthCamera(self.episode_camera, self.client, (self.camera.width, self.camera.height),
-                                  self.world.special_surface_bodies)
+        self.camera = self._camera(self.episode_camera, (self.camera.width, self.camera.height))
 
     def _camera_sample(self) -> list[float]:
         c = self.episode_camera
@@ -125,11 +129,15 @@ class DepthNavEnv(gym.Env):
         """(Re)build the world, robot and camera in this env's client; a rebuild drops every old body."""
         p.resetSimulation(physicsClientId=self.client)
         self.world = World(spec, self.client)
-        self.robot = Robot(self.client, ignore_bodies=(self.world.floor,))
+        self.robot = FastRobot(self.world) if self.sim == "fast" else Robot(self.client, ignore_bodies=(self.world.floor,))
         self.episode_camera = self.camera_config
         scale = self.preprocess_config.scale if self.preprocess_config.resize else None
-        self.camera = DepthCamera(self.camera_config, self.client, render_size(self.camera_config, scale),
-                                  self.world.special_surface_bodies)
+        self.camera = self._camera(self.camera_config, render_size(self.camera_config, scale))
+
+    def _camera(self, config: CameraConfig, size: tuple[int, int]) -> DepthCamera | FastCamera:
+        if self.sim == "fast":
+            return FastCamera(config, self.world, size)
+        return DepthCamera(config, self.client, size, self.world.special_surface_bodies)
 
     def _next_world(self, seed: int | None) -> None:
         """Procedural worlds: evaluation splits use world `seed` (identical episodes for every policy);
@@ -262,6 +270,8 @@ class DepthNavEnv(gym.Env):
         return d if math.isfinite(d) else fallback
 
     def _nearest_class(self) -> str:
+        if self.sim == "fast":
+            return nearest_class(self.world, self.robot.pose)
         best, best_class = math.inf, WALL
         for body, cls in self.world.body_class.items():
             for pt in p.getClosestPoints(self.robot.body, body, 0.5, physicsClientId=self.client):

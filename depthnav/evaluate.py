@@ -154,16 +154,17 @@ class EvalSetup:
     preprocess: PreprocessConfig
     task: TaskConfig
     observation: ObservationConfig = field(default_factory=ObservationConfig)
+    sim: str = "pybullet"  # evaluation defaults to the reference backend
 
 
-def eval_setup(config: RunConfig | None, time_limit_s: float) -> EvalSetup:
+def eval_setup(config: RunConfig | None, time_limit_s: float, sim: str = "pybullet") -> EvalSetup:
     """The sensor and pipeline the policy was trained with; the time limit of evaluation episodes."""
     camera = config.camera if config else CameraConfig()
     preprocess = config.preprocess if config else PreprocessConfig()
     task = config.task if config else TaskConfig()
     steps = max(1, int(round(time_limit_s * task.control_hz)))
     observation = config.observation if config else ObservationConfig()
-    return EvalSetup(camera, preprocess, replace(task, max_episode_steps=steps), observation)
+    return EvalSetup(camera, preprocess, replace(task, max_episode_steps=steps), observation, sim)
 
 
 def override(config: RunConfig | None, items: list[str]) -> RunConfig:
@@ -229,7 +230,7 @@ def _init_worker(world: str, controller: Controller, setup: EvalSetup) -> None:
     # (a training run, the other eval worker) made a 0.1 ms MLP call take 6 ms
     torch.set_num_threads(1)
     _WORKER["env"] = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False,
-                                 observation=setup.observation)
+                                 observation=setup.observation, sim=setup.sim)
     _WORKER["controller"] = controller
 
 

@@ -5,6 +5,11 @@ compared with the original at native size; scikit-image SSIM, data_range 255 (th
 scale), default 7x7 window. Frames are artefact-free (sensor noise is per-pixel and would be
 averaged away by resizing, hiding what is asked: is the *structure* kept). The direct-path check
 compares the 64x36 direct render with the resized native one at 64x36.
+
+`backend_agreement` and `contact_agreement` validate the fast backend (fastsim.py) against PyBullet:
+the same artefact-free direct frames from random free poses (per-pixel depth within 1 cm, SSIM of the
+grayscale images, the dark/reflective surface mask) and the same contact verdicts on random poses
+near walls and obstacles (disagreements counted apart within 5 mm of touching).
 """
 
 from __future__ import annotations
@@ -17,8 +22,14 @@ import numpy as np
 from skimage.metrics import structural_similarity
 
 from .camera import DepthCamera, apply_artefacts, render_size
+from .fastsim import FastCamera, FastRobot
 from .config import ArtefactConfig, CameraConfig, PreprocessConfig
 from .env import DepthNavEnv, pipeline_params
+from .quiet_pybullet import p
+from .robot import Pose
+from .worldgen import split_of
+
+POSES_PER_WORLD = 50  # generated splits: a new world every 50 poses
 from .preprocess import Pipeline, depth_to_gray, resize
 
 
@@ -81,3 +92,76 @@ def stages_png(stages: dict[str, np.ndarray], out: Path) -> None:
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)
+
+
+def _worlds(world: str, poses: int, seed: int, camera: CameraConfig):
+    """(env, pose count) per world: one env for a named world, one generated world per POSES_PER_WORLD poses."""
+    env = DepthNavEnv(world, camera)
+    if split_of(world) is None:
+        env.reset(seed=seed)
+        yield env, poses
+    else:
+        for k in range(-(-poses // POSES_PER_WORLD)):
+            env.reset(seed=seed + k)
+            yield env, min(POSES_PER_WORLD, poses - k * POSES_PER_WORLD)
+    env.close()
+
+
+def _random_pose(env: DepthNavEnv, rng: np.random.Generator, clearance_m: float, near_m: float | None = None) -> Pose:
+    """A uniform pose whose centre is clear by clearance_m (and, with near_m, not clear by near_m)."""
+    while True:
+        x, y = rng.uniform(0, env.world.width_m), rng.uniform(0, env.world.height_m)
+        if env.world.is_free(x, y, clearance_m) and (near_m is None or not env.world.is_free(x, y, near_m)):
+            return Pose(x, y, rng.uniform(-np.pi, np.pi))
+
+
+def backend_agreement(world: str, poses: int = 500, seed: int = 0, camera: CameraConfig | None = None,
+                      preprocess: PreprocessConfig | None = None) -> dict:
+    """Fast vs PyBullet depth on artefact-free direct frames from `poses` random free poses."""
+    camera = replace(camera or CameraConfig(), render="direct")
+    preprocess = preprocess or PreprocessConfig()
+    size = render_size(camera, preprocess.scale)
+    rng = np.random.default_rng(seed)
+    within, ssims, mask_agree, pixels = 0, [], 0, 0
+    for env, count in _worlds(world, poses, seed, camera):
+        reference = DepthCamera(camera, env.client, size, env.world.special_surface_bodies)
+        fast = FastCamera(camera, env.world, size)
+        for _ in range(count):
+            pose = _random_pose(env, rng, 0.15)
+            env.robot.set_pose(pose)  # PyBullet draws the robot's body: keep it where the camera is
+            a, mask_a = reference.render(pose)
+            b, mask_b = fast.render(pose)
+            within += int(np.count_nonzero(np.abs(a - b) <= 0.01))
+            pixels += a.size
+            ssims.append(ssim(depth_to_gray(a, camera.gray_max_m), depth_to_gray(b, camera.gray_max_m)))
+            special_a = np.isin(mask_a, reference.special) if mask_a is not None else np.zeros(a.shape, bool)
+            special_b = np.isin(mask_b, fast.special) if mask_b is not None else np.zeros(b.shape, bool)
+            mask_agree += int(np.count_nonzero(special_a == special_b))
+    return {"world": world, "poses": poses, "seed": seed, "pixels_within_1cm": within / pixels,
+            "ssim_mean": float(np.mean(ssims)), "ssim_min": float(np.min(ssims)),
+            "surface_mask_agreement": mask_agree / pixels}
+
+
+def contact_agreement(world: str, poses: int = 10_000, seed: int = 0, tolerance_m: float = 0.005) -> dict:
+    """Fast vs PyBullet contact verdicts on random poses near walls and obstacles (within 0.3 m of one)."""
+    rng = np.random.default_rng(seed)
+    agree, disagree_far, disagree_near, touching = 0, 0, 0, 0
+    for env, count in _worlds(world, poses, seed, CameraConfig()):
+        fast = FastRobot(env.world)
+        for _ in range(count):
+            pose = _random_pose(env, rng, 0.0, near_m=0.3)
+            env.robot.set_pose(pose)
+            fast.set_pose(pose)
+            a, b = bool(env.robot.contacts()), bool(fast.contacts())
+            touching += a
+            if a == b:
+                agree += 1
+                continue
+            gap = min((pt[8] for body in env.world.body_class
+                       for pt in p.getClosestPoints(env.robot.body, body, 0.05, physicsClientId=env.client)), default=1.0)
+            if abs(gap) <= tolerance_m:
+                disagree_near += 1
+            else:
+                disagree_far += 1
+    return {"world": world, "poses": poses, "seed": seed, "agreement": agree / poses, "pybullet_contacts": touching,
+            "disagreements_within_5mm": disagree_near, "disagreements_beyond_5mm": disagree_far}

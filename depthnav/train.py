@@ -77,7 +77,7 @@ def stage_seeds(config: RunConfig, stage: int, n: int) -> list[int]:
 def env_spec(config: RunConfig, stage: StageConfig) -> EnvSpec:
     task = config.task if stage.max_episode_steps is None else replace(config.task, max_episode_steps=stage.max_episode_steps)
     return EnvSpec(stage.world, config.camera, config.preprocess, task, train=True, observation=config.observation,
-                   generator=stage.generator)
+                   generator=stage.generator, sim=stage.sim)
 
 
 def stage_finished(stage: StageConfig, progress: Progress) -> str | None:

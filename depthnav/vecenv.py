@@ -30,12 +30,14 @@ class EnvSpec:
     train: bool = True
     observation: ObservationConfig = field(default_factory=ObservationConfig)
     generator: GeneratorConfig | None = None
+    sim: str = "pybullet"
 
     def make(self):
         """The env this spec describes (imported here: workers never need torch)."""
         from .env import DepthNavEnv
 
-        return DepthNavEnv(self.world, self.camera, self.preprocess, self.task, self.train, self.observation, self.generator)
+        return DepthNavEnv(self.world, self.camera, self.preprocess, self.task, self.train, self.observation, self.generator,
+                           sim=self.sim)
 
 
 @dataclass

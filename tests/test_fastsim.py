@@ -1,0 +1,64 @@
+"""The fast backend against PyBullet, the reference: depth per pixel, SSIM, surface masks, contact verdicts,
+and the env contract (checker, determinism by seed, identical driving on both backends)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from depthnav.env import DepthNavEnv
+from depthnav.ssim import backend_agreement, contact_agreement
+
+
+@pytest.mark.parametrize("world", ["maze", "corridor", "unseen", "procedural:validation"])
+def test_depth_agrees_with_pybullet_on_500_poses(world):
+    r = backend_agreement(world, poses=500, seed=1)
+    assert r["pixels_within_1cm"] >= 0.99, r
+    assert r["ssim_mean"] >= 0.98, r
+    assert r["surface_mask_agreement"] >= 0.99, r
+
+
+@pytest.mark.parametrize("world,poses", [("unseen", 10_000), ("corridor", 3_000), ("procedural:validation", 3_000)])
+def test_contact_verdicts_agree_except_within_5mm_of_touching(world, poses):
+    r = contact_agreement(world, poses=poses, seed=2)
+    assert r["disagreements_beyond_5mm"] == 0, r
+    assert 0.2 * poses < r["pybullet_contacts"] < 0.8 * poses, r  # the poses do probe both verdicts
+
+
+def test_fast_env_passes_the_checker_and_is_deterministic_by_seed():
+    env = DepthNavEnv("procedural:validation", sim="fast", train=True)
+    check_env(env, skip_render_check=True)
+
+    def rollout():
+        obs, _ = env.reset(seed=5)
+        out = [obs]
+        for t in range(60):
+            obs, _, terminated, truncated, _ = env.step(np.array([0.2, 0.4 * np.sin(t / 7)], np.float32))
+            out.append(obs)
+            if terminated or truncated:
+                break
+        return out
+
+    a, b = rollout(), rollout()
+    assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b))
+    env.close()
+
+
+def test_both_backends_drive_the_same_episode():
+    """Same seed, same commands: the same trajectory and the same ending (the frames differ in < 1% of pixels)."""
+    ends = {}
+    for sim in ("pybullet", "fast"):
+        env = DepthNavEnv("corridor", sim=sim)
+        env.reset(seed=3)
+        poses = []
+        for t in range(400):
+            _, _, terminated, truncated, info = env.step(np.array([0.22, 0.3 * np.sin(t / 15)], np.float32))
+            poses.append(info["pose"])
+            if terminated or truncated:
+                break
+        ends[sim] = (len(poses), info["collision"], info["hit_class"], np.array(poses))
+        env.close()
+    (n_a, c_a, k_a, p_a), (n_b, c_b, k_b, p_b) = ends["pybullet"], ends["fast"]
+    assert (n_a, c_a, k_a) == (n_b, c_b, k_b) and c_a is not None  # this drive does end in a collision
+    assert np.abs(p_a - p_b).max() < 1e-9
