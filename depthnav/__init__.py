@@ -16,4 +16,4 @@ else:
                         ("unseen", "depthnav/Unseen-v0"), ("procedural:train", "depthnav/Procedural-v0")):
         if _id not in _registry:
             # registered ids act in [-1, 1]^2 (mapped to (v, w) inside; the command is in info["command"])
-            _register(_id, entry_point="depthnav.env:DepthNavEnv", kwargs={"world": _world, "normalized_actions": True})
+            _register(_id, entry_point="depthnav.envs.env:DepthNavEnv", kwargs={"world": _world, "normalized_actions": True})

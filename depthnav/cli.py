@@ -106,8 +106,8 @@ def train(
     init: Annotated[Optional[Path], typer.Option(help="start from this checkpoint's policy weights (same network)")] = None,
 ) -> None:
     """Train a policy through a curriculum's stages with PPO."""
-    from .config import load_run_config
-    from . import train as training
+    from .config.schema import load_run_config
+    from .rl import train as training
 
     overrides = list(set_ or []) + ([f"ppo.workers={workers}"] if workers is not None else [])
     config = load_run_config(curriculum, overrides, seed)
@@ -122,7 +122,7 @@ def train(
 @cli_errors
 def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by depthnav train")]) -> None:
     """Continue an interrupted run exactly, to the end its train command set."""
-    from . import train as training
+    from .rl import train as training
 
     _run_training(lambda report: training.resume(run_dir, report), run_dir, None)
 
@@ -138,7 +138,7 @@ def distill(
     """DAgger: distil a ranges teacher into the paper's depth CNN; student.pt is the best round on validation."""
     from dataclasses import replace
 
-    from .distill import distill as run, load_distill_config
+    from .rl.distill import distill as run, load_distill_config
 
     config = load_distill_config(config_path)
     if teacher is not None:
@@ -176,9 +176,9 @@ def eval_(
     """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
     if replay is not None:
         return _replay(replay, export_dir, json_path)
-    from . import evaluate as ev
-    from .checkpoint import load_policy
-    from .worldgen import check_world
+    from .evaluation import evaluate as ev
+    from .rl.checkpoint import load_policy
+    from .sim.worldgen import check_world
 
     if policy not in ("learned", "reactive", "map"):
         raise typer.BadParameter(f"expected learned, reactive or map, got '{policy}'", param_hint="--policy")
@@ -191,18 +191,18 @@ def eval_(
         model, config, _ = load_policy(source)
     if set_:
         config = ev.override(config, set_)
-    setup = ev.eval_setup(config, time_limit, sim)
-    controller = ev.make_controller(policy, setup, model, stochastic)
+    spec = ev.eval_spec(config, world, time_limit, sim)
+    controller = ev.make_controller(policy, spec, model, stochastic)
     recorder = None
     if video is not None:
-        from .video import EpisodeRecorder
+        from .evaluation.video import EpisodeRecorder
 
         recorder = EpisodeRecorder()
     from rich.progress import Progress
 
     with Progress(console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(f"{policy} on {world}", total=episodes)
-        results, timing = ev.evaluate(world, controller, setup, episodes, seed, lambda i: bar.update(task, completed=i),
+        results, timing = ev.evaluate(spec, controller, episodes, seed, lambda i: bar.update(task, completed=i),
                                       recorder.on_step if recorder else None, workers)
     report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
                                     "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic, "sim": sim,
@@ -213,7 +213,7 @@ def eval_(
 
         json_path.write_text(json.dumps({**report, "per_episode": ev.results_json(results)}, indent=2))
     if plot:
-        from .plots import trajectories_png
+        from .evaluation.plots import trajectories_png
 
         trajectories_png(world, results, plot, f"{policy} on {world}: {report['success_rate']:.0%} success of {len(results)}")
     if recorder:
@@ -248,7 +248,7 @@ def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path])
     """Shadow mode: the exported model on recorded frames, actions and latency per frame."""
     import numpy as np
 
-    from .deploy import replay
+    from .runtime.deploy import replay
 
     if export_dir is None:
         raise typer.BadParameter("--replay needs --export DIR", param_hint="--export")
@@ -276,8 +276,8 @@ def world_show(
     index: Annotated[Optional[list[int]], typer.Option(help="procedural world indices (default 0)")] = None,
 ) -> None:
     """Draw worlds from above (walls, obstacles, spawn cells blue, goal green, dark and reflective walls)."""
-    from .plots import worlds_png
-    from .worldgen import check_world
+    from .evaluation.plots import worlds_png
+    from .sim.worldgen import check_world
 
     for name in names:
         check_world(name)
@@ -299,9 +299,9 @@ def ssim_check(
     """Does downsampled depth keep the scene's structure (SSIM), and may the fast render stand in?"""
     from rich.table import Table
 
-    from .ssim import ssim_check as run, stages_png
+    from .evaluation.ssim import ssim_check as run, stages_png
 
-    from .worldgen import check_world
+    from .sim.worldgen import check_world
 
     if sim not in ("pybullet", "fast"):
         raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
@@ -316,7 +316,7 @@ def ssim_check(
         table.add_row(label, f"{r['mean']:.4f}", f"{r['min']:.4f}", f"{r['max']:.4f}")
     console.print(table)
     if sim == "fast":
-        from .ssim import backend_agreement, contact_agreement
+        from .evaluation.ssim import backend_agreement, contact_agreement
 
         with console.status(f"fast backend vs PyBullet: {poses} frames, {20 * poses} contact poses ..."):
             report["fast_vs_pybullet"] = {"depth": backend_agreement(world, poses, seed),
@@ -347,9 +347,9 @@ def bench(
     curriculum: Annotated[Path, typer.Option(help="schedule for --train")] = Path("curricula/paper.yaml"),
 ) -> None:
     """What the policy costs (FLOPs, latency, memory) and how fast the simulator and trainer run."""
-    from .bench import run_bench, write_json
+    from .evaluation.bench import run_bench, write_json
     from .errors import CheckpointError
-    from .evaluate import default_checkpoint
+    from .evaluation.evaluate import default_checkpoint
 
     if device != "cpu":
         raise typer.BadParameter(f"only cpu is supported here, got '{device}'", param_hint="--device")
@@ -408,8 +408,8 @@ def export(
     force: Annotated[bool, typer.Option(help="replace an existing export in --out")] = False,
 ) -> None:
     """Export the deterministic actor with a deployment contract, and check parity against torch."""
-    from .evaluate import default_checkpoint
-    from .export import ParityError, export as run
+    from .evaluation.evaluate import default_checkpoint
+    from .rl.export import ParityError, export as run
 
     if format_ not in ("onnx", "torchscript"):
         raise typer.BadParameter(f"expected onnx or torchscript, got '{format_}'", param_hint="--format")

@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from depthnav.config import ArtefactConfig, CameraConfig
-from depthnav.env import DepthNavEnv
-from depthnav.robot import Pose
+from depthnav.config.schema import ArtefactConfig, CameraConfig
+from depthnav.envs.env import DepthNavEnv
+from depthnav.sim.robot import Pose
 
 from conftest import write_world
 
@@ -84,7 +84,7 @@ def test_artefacts_make_range_holes_and_noise_grows_with_distance(long_world):
 
 
 def apply(clean, mask, env):
-    from depthnav.camera import apply_artefacts
+    from depthnav.sim.camera import apply_artefacts
 
     return apply_artefacts(clean, mask, env.camera.special, env.camera_config, env.np_random)
 

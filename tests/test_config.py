@@ -8,7 +8,7 @@ import pytest
 from typer.testing import CliRunner
 
 from depthnav.cli import app
-from depthnav.config import RunConfig, load_run_config
+from depthnav.config.schema import RunConfig, load_run_config
 from depthnav.errors import ConfigError
 
 runner = CliRunner()
@@ -74,7 +74,7 @@ def test_missing_file(tmp_path):
 
 
 def test_config_round_trips_through_to_dict(tmp_path):
-    from depthnav.strictyaml import build, to_dict
+    from depthnav.config.strictyaml import build, to_dict
 
     cfg = load_run_config(write(tmp_path, GOOD))
     assert build(RunConfig, to_dict(cfg), "x") == cfg

@@ -9,12 +9,12 @@ import numpy as np
 import torch
 from typer.testing import CliRunner
 
-from depthnav import checkpoint as ckpt
-from depthnav.checkpoint import load_policy
+from depthnav.rl import checkpoint as ckpt
+from depthnav.rl.checkpoint import load_policy
 from depthnav.cli import app
-from depthnav.config import NetworkConfig, ObservationConfig, RunConfig, StageConfig
-from depthnav.distill import DistillConfig, _fit, normalized
-from depthnav.policy import ActorCritic
+from depthnav.config.schema import NetworkConfig, ObservationConfig, RunConfig, StageConfig
+from depthnav.rl.distill import DistillConfig, _fit, normalized
+from depthnav.rl.policy import ActorCritic
 
 runner = CliRunner()
 

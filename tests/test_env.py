@@ -7,12 +7,11 @@ import warnings
 
 import gymnasium as gym
 import numpy as np
-import pybullet as p
 import pytest
 from gymnasium.utils.env_checker import check_env
 
 import depthnav  # noqa: F401  (registers the ids)
-from depthnav.env import DepthNavEnv
+from depthnav.envs.env import DepthNavEnv
 
 from conftest import write_world
 
@@ -125,7 +124,7 @@ def test_a_brick_ahead_ends_by_the_depth_rule_before_contact(tmp_path):
 
 
 def test_truncation_at_max_episode_steps(tmp_path):
-    from depthnav.config import TaskConfig
+    from depthnav.config.schema import TaskConfig
 
     env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(max_episode_steps=5))
     env.reset(seed=0)
@@ -151,7 +150,7 @@ def test_state_round_trip_continues_identically():
 def test_sensor_randomization_varies_per_training_episode_only_and_resumes_exactly():
     from dataclasses import replace as dc_replace
 
-    from depthnav.config import CameraConfig, RandomizeConfig
+    from depthnav.config.schema import CameraConfig, RandomizeConfig
 
     cam = dc_replace(CameraConfig(), randomize=RandomizeConfig(tilt_deg=2, mount_height_m=0.01, hfov_deg=2,
                                                                surface_hole_prob=0.1, noise_scale=0.5))
@@ -179,7 +178,7 @@ def test_sensor_randomization_varies_per_training_episode_only_and_resumes_exact
 
 
 def test_action_latency_applies_each_command_one_step_late():
-    from depthnav.config import TaskConfig
+    from depthnav.config.schema import TaskConfig
 
     env = DepthNavEnv("maze", task=TaskConfig(action_latency_steps=1))
     env.reset(seed=0)
@@ -190,7 +189,7 @@ def test_action_latency_applies_each_command_one_step_late():
 
 
 def test_progress_reward_pays_for_the_shortest_path_and_ends_at_the_goal(tmp_path):
-    from depthnav.config import TaskConfig
+    from depthnav.config.schema import TaskConfig
 
     env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(progress_reward=10.0))
     env.reset(seed=0, options={"pose": (0.5, 1.0, 0.0)})  # facing the goal cells on the east side

@@ -8,9 +8,8 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from depthnav import evaluate as ev
+from depthnav.evaluation import evaluate as ev
 from depthnav.cli import app
-from depthnav.env import DepthNavEnv
 
 from conftest import write_world
 
@@ -49,14 +48,14 @@ def corridor(tmp_path_factory):
 
 
 def test_success_collision_and_timeout_on_purpose(corridor):
-    setup = ev.eval_setup(None, time_limit_s=60)
-    env = DepthNavEnv(corridor, setup.camera, setup.preprocess, setup.task)
-    success = ev.run_episode(env, ev.make_controller("map", setup), seed=1)
+    spec = ev.eval_spec(None, corridor, time_limit_s=60)
+    env = spec.make()
+    success = ev.run_episode(env, ev.make_controller("map", spec), seed=1)
     assert success.outcome == "success" and success.nav_time_s > 10
     env.reset(seed=1)
     crash = ev.run_episode(env, Constant(0.22, 0.35), seed=1)  # a tight circle in a 1.25 m corridor hits a wall
     assert crash.outcome == "collision" and crash.hit_class == "wall"
-    short = DepthNavEnv(corridor, setup.camera, setup.preprocess, ev.eval_setup(None, 2.0).task)
+    short = ev.eval_spec(None, corridor, 2.0).make()
     idle = ev.run_episode(short, Constant(0.0, 0.0), seed=1)
     assert idle.outcome == "timeout" and idle.steps == 20
     report = ev.summarize([success, crash, idle], {"policy": "mixed"})
@@ -65,10 +64,10 @@ def test_success_collision_and_timeout_on_purpose(corridor):
 
 
 def test_every_policy_meets_identical_spawns():
-    setup = ev.eval_setup(None, time_limit_s=3)
+    spec = ev.eval_spec(None, "corridor", time_limit_s=3)
     spawns = []
-    for controller in (ev.make_controller("reactive", setup), ev.make_controller("map", setup), Constant(0.1, 0.0)):
-        results, _ = ev.evaluate("corridor", controller, setup, episodes=4, seed=5)
+    for controller in (ev.make_controller("reactive", spec), ev.make_controller("map", spec), Constant(0.1, 0.0)):
+        results, _ = ev.evaluate(spec, controller, episodes=4, seed=5)
         spawns.append([r.spawn for r in results])
     assert spawns[0] == spawns[1] == spawns[2]
     assert len(set(spawns[0])) == 4
@@ -77,8 +76,8 @@ def test_every_policy_meets_identical_spawns():
 @pytest.mark.parametrize("kind", ["reactive", "map"])
 def test_baselines_solve_a_simple_world(tmp_path, kind):
     world = str(write_world(tmp_path / "ell.yaml", ELL, name="ell"))
-    setup = ev.eval_setup(None, time_limit_s=120)
-    results, timing = ev.evaluate(world, ev.make_controller(kind, setup), setup, episodes=5, seed=0)
+    spec = ev.eval_spec(None, world, time_limit_s=120)
+    results, timing = ev.evaluate(spec, ev.make_controller(kind, spec), episodes=5, seed=0)
     assert sum(r.outcome == "success" for r in results) >= 4, [r.outcome for r in results]
     assert timing["decision_ms_p50"] > 0
 

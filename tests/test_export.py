@@ -11,15 +11,15 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
-from depthnav import checkpoint as ckpt
+from depthnav.rl import checkpoint as ckpt
 from depthnav.cli import app
-from depthnav.config import RunConfig, StageConfig
-from depthnav.deploy import Navigator
-from depthnav.env import pipeline_params
+from depthnav.config.schema import RunConfig, StageConfig
+from depthnav.runtime.deploy import Navigator
+from depthnav.envs.env import pipeline_params
 from depthnav.errors import FrameError
-from depthnav.export import export
-from depthnav.policy import ActorCritic, DeterministicActor
-from depthnav.preprocess import Pipeline
+from depthnav.rl.export import export
+from depthnav.rl.policy import ActorCritic, DeterministicActor
+from depthnav.runtime.preprocess import Pipeline
 
 runner = CliRunner()
 
@@ -63,7 +63,7 @@ def ckpt_hash(path):
 
 
 def test_deploy_imports_without_torch_or_pybullet():
-    code = ("import sys; import depthnav.deploy; "
+    code = ("import sys; import depthnav.runtime.deploy; "
             "bad = [m for m in ('torch', 'pybullet', 'matplotlib') if m in sys.modules]; "
             "assert not bad, bad; print('clean')")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from depthnav.env import DepthNavEnv
-from depthnav.ssim import backend_agreement, contact_agreement
+from depthnav.envs.env import DepthNavEnv
+from depthnav.evaluation.ssim import backend_agreement, contact_agreement
 
 
 @pytest.mark.parametrize("world", ["maze", "corridor", "unseen", "procedural:validation"])

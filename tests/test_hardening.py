@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from depthnav.env import DepthNavEnv
+from depthnav.envs.env import DepthNavEnv
 
 
 def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
@@ -51,7 +51,7 @@ def test_a_non_finite_action_is_rejected_by_name():
 
 
 def test_a_corrupt_z_buffer_becomes_holes_not_an_exception(monkeypatch):
-    import depthnav.camera as camera
+    import depthnav.sim.camera as camera
 
     env = DepthNavEnv("maze")
     env.reset(seed=0)
@@ -74,9 +74,10 @@ def test_a_corrupt_z_buffer_becomes_holes_not_an_exception(monkeypatch):
 
 
 def test_a_worker_exception_reaches_the_parent_naming_the_env(monkeypatch):
-    from depthnav.config import CameraConfig, PreprocessConfig, TaskConfig
+    from depthnav.config.schema import CameraConfig, PreprocessConfig, TaskConfig
     from depthnav.errors import WorkerFailed
-    from depthnav.vecenv import EnvSpec, VecEnv
+    from depthnav.envs.spec import EnvSpec
+    from depthnav.envs.vecenv import VecEnv
 
     vec = VecEnv(EnvSpec("maze", CameraConfig(), PreprocessConfig(), TaskConfig()), workers=2, per_worker=2)
     try:
@@ -93,9 +94,10 @@ def test_a_worker_exception_reaches_the_parent_naming_the_env(monkeypatch):
 
 
 def test_a_worker_that_cannot_build_its_env_says_why(tmp_path):
-    from depthnav.config import CameraConfig, PreprocessConfig, TaskConfig
+    from depthnav.config.schema import CameraConfig, PreprocessConfig, TaskConfig
     from depthnav.errors import WorkerFailed
-    from depthnav.vecenv import EnvSpec, VecEnv
+    from depthnav.envs.spec import EnvSpec
+    from depthnav.envs.vecenv import VecEnv
 
     vec = VecEnv(EnvSpec(str(tmp_path / "gone.yaml"), CameraConfig(), PreprocessConfig(), TaskConfig()), 1, 1)
     try:

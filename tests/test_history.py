@@ -6,13 +6,13 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from depthnav import checkpoint as ckpt
-from depthnav.config import ObservationConfig, RunConfig, StageConfig
-from depthnav.deploy import Navigator
-from depthnav.env import DepthNavEnv
-from depthnav.export import export
-from depthnav.history import History
-from depthnav.policy import ActorCritic, DeterministicActor
+from depthnav.rl import checkpoint as ckpt
+from depthnav.config.schema import ObservationConfig, RunConfig, StageConfig
+from depthnav.runtime.deploy import Navigator
+from depthnav.envs.env import DepthNavEnv
+from depthnav.rl.export import export
+from depthnav.runtime.history import History
+from depthnav.rl.policy import ActorCritic, DeterministicActor
 
 
 def test_stack_is_newest_first_with_stride_and_starts_filled():

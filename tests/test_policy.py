@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import torch
 
-from depthnav import checkpoint as ckpt
-from depthnav.config import NetworkConfig, RunConfig, StageConfig
-from depthnav.policy import ActorCritic
+from depthnav.rl import checkpoint as ckpt
+from depthnav.config.schema import NetworkConfig, RunConfig, StageConfig
+from depthnav.rl.policy import ActorCritic
 
 
 def make_policy(seed: int = 0) -> ActorCritic:

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 import torch
 
-from depthnav.config import NetworkConfig, PPOConfig
-from depthnav.policy import ActorCritic
-from depthnav.ppo import RolloutBuffer, compute_gae, make_optimizer, ppo_update
+from depthnav.config.schema import NetworkConfig, PPOConfig
+from depthnav.rl.policy import ActorCritic
+from depthnav.rl.ppo import RolloutBuffer, compute_gae, make_optimizer, ppo_update
 
 
 def test_gae_hand_computed_with_truncation_and_termination():
@@ -74,9 +74,9 @@ def test_collection_bootstraps_a_truncated_episode_from_its_final_observation(ti
     """Inside Trainer.collect: at a step-limit truncation next_values holds V(final obs), not V(reset obs)."""
     import torch
 
-    from depthnav import train as training
-    from depthnav.config import load_run_config
-    from depthnav.vecenv import VecEnv
+    from depthnav.rl import train as training
+    from depthnav.config.schema import load_run_config
+    from depthnav.envs.vecenv import VecEnv
 
     config = load_run_config(tiny_curriculum)  # 10-step episodes: every env truncates in a 16-step rollout
     captured, finals = {}, {}

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from depthnav.errors import FrameError
-from depthnav.preprocess import Pipeline, PipelineParams, depth_to_gray, inpaint, resize
+from depthnav.runtime.preprocess import Pipeline, PipelineParams, depth_to_gray, inpaint, resize
 
 
 def frame(h=360, w=640, seed=0):

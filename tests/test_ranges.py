@@ -9,11 +9,10 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from depthnav.config import CameraConfig, ObservationConfig
-from depthnav.env import DepthNavEnv
-from depthnav.ranges import RangeSensor
-from depthnav.robot import Pose
-from depthnav.worlds import MAP_RES_M
+from depthnav.config.schema import CameraConfig, ObservationConfig
+from depthnav.envs.env import DepthNavEnv
+from depthnav.sim.ranges import RangeSensor
+from depthnav.sim.robot import Pose
 
 from conftest import write_world
 

@@ -15,7 +15,7 @@ import pytest
 import torch
 from typer.testing import CliRunner
 
-from depthnav import checkpoint as ckpt
+from depthnav.rl import checkpoint as ckpt
 from depthnav.cli import app
 
 runner = CliRunner()
@@ -124,7 +124,7 @@ def test_ctrl_c_keeps_a_checkpoint_and_exits_130(tiny_curriculum, tmp_path):
 
 
 def test_nan_loss_stops_and_keeps_the_last_good_checkpoint(tiny_curriculum, tmp_path, monkeypatch):
-    import depthnav.train as training
+    import depthnav.rl.train as training
 
     real_update = training.ppo_update
     calls = []

@@ -10,14 +10,14 @@ import pybullet as p
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from depthnav.baselines import plan
-from depthnav.config import FAMILIES, GeneratorConfig
-from depthnav.env import DepthNavEnv
+from depthnav.evaluation.baselines import plan
+from depthnav.config.schema import FAMILIES, GeneratorConfig
+from depthnav.envs.env import DepthNavEnv
 from depthnav.errors import ConfigError
-from depthnav.robot import RADIUS_M
-from depthnav.strictyaml import build
-from depthnav.worldgen import generate, split_of
-from depthnav.worlds import World
+from depthnav.sim.robot import RADIUS_M
+from depthnav.config.strictyaml import build
+from depthnav.sim.worldgen import generate, split_of
+from depthnav.sim.worlds import World
 
 
 def test_same_index_same_world_and_splits_differ():
@@ -52,7 +52,7 @@ def test_200_worlds_of_each_family_are_valid_and_every_spawn_reaches_the_goal(fa
     """An independent check (scipy labelling of the map grown by the robot's radius), not the generator's own."""
     from scipy import ndimage
 
-    from depthnav.worlds import MAP_RES_M, occupancy_grid, wall_map
+    from depthnav.sim.worlds import MAP_RES_M, occupancy_grid, wall_map
 
     cfg = GeneratorConfig(families=(family,))
     for index in range(200):
@@ -70,7 +70,7 @@ def test_200_worlds_of_each_family_are_valid_and_every_spawn_reaches_the_goal(fa
 
 @pytest.mark.parametrize("lo, hi", [(0.6, 2.5), (0.9, 1.3), (1.05, 1.15)])
 def test_drawn_widths_stay_in_their_range_on_the_cell_grid(lo, hi):
-    from depthnav.worldgen import CELL_M, _width
+    from depthnav.sim.worldgen import CELL_M, _width
 
     rng = np.random.default_rng(0)
     widths = [_width(GeneratorConfig(width_m=(lo, hi), narrow_width_m=(0.6, 0.6)), rng) for _ in range(300)]

@@ -7,7 +7,7 @@ import pybullet as p
 import pytest
 
 from depthnav.errors import ConfigError
-from depthnav.worlds import OBSTACLE_CLASSES, World, load_world_spec
+from depthnav.sim.worlds import OBSTACLE_CLASSES, World, load_world_spec
 
 from conftest import write_world
 
@@ -56,9 +56,9 @@ def test_unknown_world_name():
 
 def test_every_unseen_episode_has_a_ground_truth_path():
     """The test world is fair: jittered obstacles never shut both ways round the loop."""
-    from depthnav.baselines import plan
-    from depthnav.env import DepthNavEnv
-    from depthnav.robot import RADIUS_M
+    from depthnav.evaluation.baselines import plan
+    from depthnav.envs.env import DepthNavEnv
+    from depthnav.sim.robot import RADIUS_M
 
     env = DepthNavEnv("unseen")
     for seed in range(10_000, 10_020):  # the first seeds `depthnav eval` uses

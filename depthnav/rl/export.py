@@ -21,13 +21,14 @@ from typing import Any
 import numpy as np
 import torch
 
-from . import __version__
-from .camera import intrinsics
+from .. import __version__
+from ..sim.camera import intrinsics
 from .checkpoint import load_policy, sha256
-from .config import RunConfig
-from .deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
-from .env import DepthNavEnv, pipeline_params
-from .errors import CheckpointError, RunDirError
+from ..config.schema import RunConfig
+from ..runtime.deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
+from ..envs.env import pipeline_params
+from ..envs.spec import EnvSpec
+from ..errors import CheckpointError, RunDirError
 from .policy import ActorCritic, DeterministicActor
 
 PARITY_TOLERANCE = 1e-5
@@ -49,7 +50,7 @@ def prepare_folder(out: Path, force: bool) -> None:
 def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int, seed: int) -> np.ndarray:
     """Raw native D455 frames (uint16 mm) from the policy driving in the simulator."""
     camera = replace(config.camera, render="native")
-    env = DepthNavEnv(world, camera, config.preprocess, config.task, train=False, observation=config.observation)
+    env = EnvSpec(world, camera, config.preprocess, config.task, train=False, observation=config.observation).make()
     obs, _ = env.reset(seed=seed)
     frames = []
     for _ in range(count):

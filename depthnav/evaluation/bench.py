@@ -20,8 +20,8 @@ from typing import Any, Callable
 import numpy as np
 import torch
 
-from .policy import ActorCritic, DeterministicActor
-from .resnet import ResNet18Actor
+from ..rl.policy import ActorCritic, DeterministicActor
+from ..rl.resnet import ResNet18Actor
 
 
 def latency_ms(fn: Callable[[], Any], calls: int, warmup: int = 20) -> dict[str, float]:
@@ -46,8 +46,8 @@ def count_flops(model: torch.nn.Module, shape: tuple[int, ...]) -> int:
 
 def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], folder: Path, calls: int) -> dict[str, Any]:
     """Parameters, FLOPs, ONNX file size and batch-1 latency (torch eager, ONNX Runtime fp32 and int8)."""
-    from .deploy import session
-    from .export import export_onnx, quantize
+    from ..runtime.deploy import session
+    from ..rl.export import export_onnx, quantize
 
     model.eval()
     x = torch.zeros(1, *shape)
@@ -72,7 +72,7 @@ def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], fol
 
 DEPLOY_PROBE = """
 import sys, time, numpy as np
-from depthnav.deploy import Navigator
+from depthnav.runtime.deploy import Navigator
 nav = Navigator.from_export(sys.argv[1])
 frame = (np.random.default_rng(0).random((360, 640)) * 4000 + 300).astype(np.uint16)
 times = []
@@ -101,8 +101,8 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
     rounds each, medians) so the fast/PyBullet ratio holds on a noisy machine."""
     from dataclasses import replace
 
-    from .config import CameraConfig
-    from .env import DepthNavEnv
+    from ..config.schema import CameraConfig
+    from ..envs.env import DepthNavEnv
 
     result: dict[str, Any] = {}
     for world in worlds:
@@ -133,8 +133,8 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
 def procedural_figures(resets: int) -> dict[str, Any]:
     """Generated worlds: ms per reset onto a new world (generation + PyBullet rebuild), and steps/s of the
     depth env and of the teacher's ranges env on them (resets included)."""
-    from .config import ObservationConfig
-    from .env import DepthNavEnv
+    from ..config.schema import ObservationConfig
+    from ..envs.env import DepthNavEnv
 
     out: dict[str, Any] = {}
     for kind in ("depth", "ranges"):
@@ -155,9 +155,9 @@ def procedural_figures(resets: int) -> dict[str, Any]:
 
 def train_figures(curriculum: Path, rollouts: int) -> dict[str, Any]:
     """Training throughput with the paper's schedule: collection, 10-epoch update and total steps/s."""
-    from .config import load_run_config
-    from .train import Progress, Trainer, env_spec, stage_seeds
-    from .vecenv import VecEnv
+    from ..config.schema import load_run_config
+    from ..rl.train import Progress, Trainer, env_spec, stage_seeds
+    from ..envs.vecenv import VecEnv
 
     config = load_run_config(curriculum)
     with tempfile.TemporaryDirectory() as tmp:
@@ -190,7 +190,7 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
     calls = 200 if quick else 2000
     report: dict[str, Any] = {"device": "cpu", "threads": threads, "quick": quick, "torch": str(torch.__version__)}
     if checkpoint is not None:
-        from .checkpoint import load_policy
+        from ..rl.checkpoint import load_policy
 
         policy, config, _ = load_policy(checkpoint)
         report["checkpoint"] = str(checkpoint)
@@ -200,8 +200,8 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         if policy is None:
-            from . import checkpoint as ckpt
-            from .config import RunConfig, StageConfig
+            from ..rl import checkpoint as ckpt
+            from ..config.schema import RunConfig, StageConfig
 
             config = RunConfig(stages=(StageConfig(name="bench", world="maze", max_steps=1),))
             policy = ActorCritic(config.network, (1, 27, 64), config.task.v_max, config.task.w_max)
@@ -213,7 +213,7 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
         report["policy"], report["resnet18"] = ours, resnet
         report["speedup_vs_resnet18"] = {k: resnet[k]["p50"] / ours[k]["p50"]
                                          for k in ("torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms")}
-        from .export import export
+        from ..rl.export import export
 
         export(checkpoint, folder / "export", frames=4)
         report["deploy"] = deploy_figures(folder / "export", calls // 2)

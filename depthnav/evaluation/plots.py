@@ -52,7 +52,7 @@ OUTCOME_COLOURS = {"success": "tab:green", "collision": "tab:red", "timeout": "t
 
 def draw_map(ax, world) -> None:
     """The world from above: walls and obstacles (as placed now) dark, goal region green."""
-    from .worlds import MAP_RES_M
+    from ..sim.worlds import MAP_RES_M
 
     occ = world.occupancy
     h, w = occ.shape
@@ -70,11 +70,11 @@ def draw_map(ax, world) -> None:
 
 def trajectories_png(world_name: str, results, out: Path, title: str, grid: int = 12) -> None:
     """Trajectories over the map; for a procedural split, the first `grid` episodes, each on its own world."""
-    from .quiet_pybullet import p as pb
+    from ..sim.quiet_pybullet import p as pb
 
-    from .worldgen import generate, split_of
-    from .worlds import World, load_world_spec
-    from .config import GeneratorConfig
+    from ..sim.worldgen import generate, split_of
+    from ..sim.worlds import World, load_world_spec
+    from ..config.schema import GeneratorConfig
 
     split = split_of(world_name)
     client = pb.connect(pb.DIRECT)
@@ -104,11 +104,11 @@ def trajectories_png(world_name: str, results, out: Path, title: str, grid: int 
 
 def worlds_png(names: list[str], out: Path, indices: list[int] | None = None) -> None:
     """A picture of worlds from above: hand-written by name, or procedural:<split> worlds at `indices`."""
-    from .quiet_pybullet import p as pb
+    from ..sim.quiet_pybullet import p as pb
 
-    from .config import GeneratorConfig
-    from .worldgen import generate, split_of
-    from .worlds import World, load_world_spec
+    from ..config.schema import GeneratorConfig
+    from ..sim.worldgen import generate, split_of
+    from ..sim.worlds import World, load_world_spec
 
     specs = []
     for name in names:

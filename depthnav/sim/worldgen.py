@@ -29,7 +29,7 @@ import math
 import cv2
 import numpy as np
 
-from .config import GeneratorConfig
+from ..config.schema import GeneratorConfig
 from .worlds import MAP_RES_M, OBSTACLE_CLASSES, ObstacleSpec, WorldSpec, occupancy_grid, wall_map
 
 SPLITS = {"train": 0, "validation": 1, "test": 2}
@@ -47,7 +47,7 @@ def split_of(world: str) -> str | None:
         return None
     split = world[len(PREFIX):]
     if split not in SPLITS:
-        from .errors import ConfigError
+        from ..errors import ConfigError
 
         raise ConfigError(f"no world named '{world}' (procedural splits: {', '.join(PREFIX + s for s in SPLITS)})")
     return split

@@ -13,7 +13,7 @@ import cv2
 import numpy as np
 from .quiet_pybullet import p
 
-from .config import ArtefactConfig, CameraConfig
+from ..config.schema import ArtefactConfig, CameraConfig
 from .robot import Pose
 
 

@@ -25,7 +25,7 @@ import math
 import numba
 import numpy as np
 
-from .config import CameraConfig
+from ..config.schema import CameraConfig
 from .robot import LENGTH_M, WIDTH_M, Pose, integrate
 from .worlds import GRID_CHARS, MAP_RES_M, WALL, World
 
@@ -164,7 +164,7 @@ def _walk_walls(ox, oy, oz, dx, dy, dz, wall, wall_special, cell, wall_h, t_max)
 @numba.njit(cache=True)
 def _hit_obstacle(ox, oy, oz, dx, dy, dz, ob):
     """Entry t of the ray into one obstacle (a yawed box or an upright cylinder from z = 0), inf on a miss."""
-    kind, cx, cy, yaw, hx, hy, height = ob[0], ob[1], ob[2], ob[3], ob[4], ob[5], ob[6]
+    kind, cx, cy, hx, hy, height = ob[0], ob[1], ob[2], ob[4], ob[5], ob[6]
     px, py = ox - cx, oy - cy
     inf = math.inf
     if kind == 1:  # cylinder of radius hx, drawn as PyBullet draws it

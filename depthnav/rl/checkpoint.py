@@ -19,11 +19,11 @@ from typing import Any
 import numpy as np
 import torch
 
-from . import __version__
-from .config import RunConfig
-from .errors import CheckpointError, ConfigError
+from .. import __version__
+from ..config.schema import RunConfig
+from ..errors import CheckpointError, ConfigError
 from .policy import ActorCritic
-from .strictyaml import build, to_dict
+from ..config.strictyaml import build, to_dict
 
 SCHEMA = "depthnav.checkpoint"
 VERSION = 1

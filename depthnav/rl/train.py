@@ -21,13 +21,14 @@ import torch
 import yaml
 
 from . import checkpoint as ckpt
-from .config import RunConfig, StageConfig
-from .errors import CheckpointError, RunDirError
-from .plots import learning_curve
+from ..config.schema import RunConfig, StageConfig
+from ..errors import CheckpointError, RunDirError
+from ..evaluation.plots import learning_curve
 from .policy import ActorCritic
 from .ppo import RolloutBuffer, UpdateStats, compute_gae, make_optimizer, ppo_update
-from .strictyaml import to_dict
-from .vecenv import EnvSpec, VecEnv
+from ..config.strictyaml import to_dict
+from ..envs.spec import EnvSpec
+from ..envs.vecenv import VecEnv
 
 METRIC_FIELDS = ["kind", "stage", "update", "step", "episode", "return", "length", "collision", "hit_class",
                  "distance_m", "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "steps_per_s",
@@ -190,12 +191,12 @@ class Trainer:
         target, pr = stage.target, self.progress
         if target is None or target.metric != "validation_success" or pr.update % target.every_updates != 0:
             return
-        from .evaluate import LearnedController, eval_setup, evaluate
+        from ..evaluation.evaluate import LearnedController, eval_spec, evaluate
 
         torch.set_num_threads(1)
         self.policy.eval()
-        results, _ = evaluate(target.world, LearnedController(self.policy), eval_setup(self.config, target.time_limit_s),
-                              target.episodes, seed=0)
+        spec = eval_spec(self.config, target.world, target.time_limit_s, stage.sim)
+        results, _ = evaluate(spec, LearnedController(self.policy), target.episodes, seed=0)
         pr.validation = float(np.mean([r.outcome == "success" for r in results]))
         self.write_row({"kind": "validation", "stage": stage.name, "update": pr.update, "step": pr.step,
                         "validation_success": round(pr.validation, 4)})

@@ -26,17 +26,17 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from .quiet_pybullet import p
+from ..sim.quiet_pybullet import p
 
-from .camera import DepthCamera, apply_artefacts, render_size
-from .config import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
-from .preprocess import Pipeline, PipelineParams
-from .fastsim import FastCamera, FastRobot, nearest_class
-from .history import History
-from .ranges import RangeSensor
-from .robot import RADIUS_M, Pose, Robot
-from .worlds import WALL, World, WorldSpec, load_world_spec
-from .worldgen import GeneratorConfig, generate, split_of
+from ..sim.camera import DepthCamera, apply_artefacts, render_size
+from ..config.schema import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
+from ..runtime.preprocess import Pipeline, PipelineParams
+from ..sim.fastsim import FastCamera, FastRobot, nearest_class
+from ..runtime.history import History
+from ..sim.ranges import RangeSensor
+from ..sim.robot import RADIUS_M, Pose, Robot
+from ..sim.worlds import WALL, World, WorldSpec, load_world_spec
+from ..sim.worldgen import GeneratorConfig, generate, split_of
 
 SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from .config import CameraConfig, ObservationConfig
+from ..config.schema import CameraConfig, ObservationConfig
 from .robot import Pose
 from .worlds import MAP_RES_M
 

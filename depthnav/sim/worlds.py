@@ -18,9 +18,9 @@ import cv2
 import numpy as np
 from .quiet_pybullet import p
 
-from .data import data_dir
-from .errors import ConfigError
-from .strictyaml import build, check, load_yaml
+from ..data import data_dir
+from ..errors import ConfigError
+from ..config.strictyaml import build, check, load_yaml
 
 WORLDS_DIR = data_dir("worlds")
 OBSTACLE_CLASSES = ("person", "cabinet", "box", "brick")

@@ -17,9 +17,9 @@ import math
 import cv2
 import numpy as np
 
-from .config import CameraConfig, PreprocessConfig, TaskConfig
-from .robot import RADIUS_M
-from .worlds import MAP_RES_M, World
+from ..config.schema import CameraConfig, PreprocessConfig, TaskConfig
+from ..sim.robot import RADIUS_M
+from ..sim.worlds import MAP_RES_M, World
 
 
 class ReactiveController:

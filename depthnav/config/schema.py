@@ -10,7 +10,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Literal, Optional
 
-from .errors import ConfigError
+from ..errors import ConfigError
 from .strictyaml import apply_overrides, build, check, load_yaml
 
 FAMILIES = ("loop", "route", "rooms", "hall")  # procedural world layouts (worldgen.py)
@@ -322,9 +322,9 @@ class RunConfig:
 
 def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> RunConfig:
     """Load a curriculum file, apply --set KEY=VALUE overrides and check every world exists."""
-    from .data import shipped
-    from .worldgen import split_of  # late imports: both import config
-    from .worlds import resolve_world
+    from ..data import shipped
+    from ..sim.worldgen import split_of  # late imports: both import config
+    from ..sim.worlds import resolve_world
 
     path = shipped(path, "curricula")
     data = load_yaml(path)

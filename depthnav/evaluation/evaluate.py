@@ -15,11 +15,12 @@ from typing import Any, Callable, Protocol
 
 import numpy as np
 
-from .data import data_dir
-from .config import CameraConfig, ObservationConfig, PreprocessConfig, RunConfig, TaskConfig
-from .env import DepthNavEnv
-from .errors import CheckpointError
-from .worlds import OBSTACLE_CLASSES, WALL
+from ..data import data_dir
+from ..config.schema import RunConfig, StageConfig
+from ..envs.env import DepthNavEnv
+from ..envs.spec import EnvSpec
+from ..errors import CheckpointError
+from ..sim.worlds import OBSTACLE_CLASSES, WALL
 
 CHECKPOINTS = data_dir("checkpoints")
 STUDENT_CHECKPOINT = CHECKPOINTS / "student.pt"  # the navigating policy (teacher -> DAgger student)
@@ -148,45 +149,35 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
     }
 
 
-@dataclass(frozen=True)
-class EvalSetup:
-    camera: CameraConfig
-    preprocess: PreprocessConfig
-    task: TaskConfig
-    observation: ObservationConfig = field(default_factory=ObservationConfig)
-    sim: str = "pybullet"  # evaluation defaults to the reference backend
-
-
-def eval_setup(config: RunConfig | None, time_limit_s: float, sim: str = "pybullet") -> EvalSetup:
-    """The sensor and pipeline the policy was trained with; the time limit of evaluation episodes."""
-    camera = config.camera if config else CameraConfig()
-    preprocess = config.preprocess if config else PreprocessConfig()
-    task = config.task if config else TaskConfig()
-    steps = max(1, int(round(time_limit_s * task.control_hz)))
-    observation = config.observation if config else ObservationConfig()
-    return EvalSetup(camera, preprocess, replace(task, max_episode_steps=steps), observation, sim)
+def eval_spec(config: RunConfig | None, world: str, time_limit_s: float, sim: str = "pybullet") -> EnvSpec:
+    """The env of evaluation episodes in `world`: the sensor, pipeline and observation the policy was trained
+    with, the nominal sensor (no training randomness), the time limit; PyBullet unless `sim` says otherwise."""
+    config = config or RunConfig(stages=(StageConfig(name="eval", world=world, max_steps=1),))
+    steps = max(1, int(round(time_limit_s * config.task.control_hz)))
+    return EnvSpec(world, config.camera, config.preprocess, replace(config.task, max_episode_steps=steps), train=False,
+                   observation=config.observation, sim=sim)
 
 
 def override(config: RunConfig | None, items: list[str]) -> RunConfig:
     """Eval-time --set overrides of the sensor, pipeline or task (never the network)."""
-    from .strictyaml import apply_overrides, build, to_dict
+    from ..config.strictyaml import apply_overrides, build, to_dict
 
     data = to_dict(config) if config else {"stages": [{"name": "eval", "world": "maze", "max_steps": 1}]}
     apply_overrides(data, items, "--set", sections=("camera", "preprocess", "task"))
     return build(RunConfig, data, "--set")
 
 
-def make_controller(kind: str, setup: EvalSetup, policy=None, stochastic: bool = False) -> Controller:
+def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = False) -> Controller:
     from .baselines import MapPlanner, ReactiveController
 
     if kind == "learned":
         return LearnedController(policy, stochastic)
     if kind == "reactive":
-        return ReactiveController(setup.camera, setup.preprocess, setup.task)
-    return MapPlanner(setup.task)
+        return ReactiveController(spec.camera, spec.preprocess, spec.task)
+    return MapPlanner(spec.task)
 
 
-def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int, seed: int,
+def evaluate(spec: EnvSpec, controller: Controller, episodes: int, seed: int,
              progress: Callable[[int], None] | None = None, on_step: Callable | None = None, workers: int = 1
              ) -> tuple[list[EpisodeResult], dict[str, float]]:
     """Run episodes seed .. seed + episodes - 1, over `workers` processes (1: in this process; a video's
@@ -195,7 +186,7 @@ def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int
     results: list[EpisodeResult] = []
     timings: list[float] = []
     if workers <= 1 or on_step is not None:
-        _init_worker(world, controller, setup)
+        _init_worker(spec, controller)
         try:
             for i, s in enumerate(seeds):
                 result, ms = _run_seed(s, on_step)
@@ -208,14 +199,14 @@ def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int
     else:
         import multiprocessing as mp
 
-        with mp.get_context("spawn").Pool(workers, _init_worker, (world, controller, setup)) as pool:
+        with mp.get_context("spawn").Pool(workers, _init_worker, (spec, controller)) as pool:
             for i, (result, ms) in enumerate(pool.imap(_run_seed, seeds)):
                 results.append(result)
                 timings += ms
                 if progress:
                     progress(i + 1)
     ms = np.array(timings)
-    hz = setup.task.control_hz
+    hz = spec.task.control_hz
     return results, {"decision_ms_p50": float(np.median(ms)), "decision_ms_p99": float(np.percentile(ms, 99)),
                      "cpu_percent_at_control_rate": float(np.median(ms) * hz / 10.0)}
 
@@ -223,14 +214,13 @@ def evaluate(world: str, controller: Controller, setup: EvalSetup, episodes: int
 _WORKER: dict[str, Any] = {}  # the env and controller of this (worker) process
 
 
-def _init_worker(world: str, controller: Controller, setup: EvalSetup) -> None:
+def _init_worker(spec: EnvSpec, controller: Controller) -> None:
     import torch
 
     # batch-1 decisions gain nothing from threads, and OpenMP threads spinning beside a busy core
     # (a training run, the other eval worker) made a 0.1 ms MLP call take 6 ms
     torch.set_num_threads(1)
-    _WORKER["env"] = DepthNavEnv(world, setup.camera, setup.preprocess, setup.task, train=False,
-                                 observation=setup.observation, sim=setup.sim)
+    _WORKER["env"] = spec.make()
     _WORKER["controller"] = controller
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .worlds import MAP_RES_M
+from ..sim.worlds import MAP_RES_M
 
 PIXELS_PER_CELL = 2  # map pixels per 5 cm
 

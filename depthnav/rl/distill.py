@@ -28,11 +28,12 @@ import torch
 import yaml
 
 from . import checkpoint as ckpt
-from .config import (CameraConfig, GeneratorConfig, NetworkConfig, ObservationConfig, PreprocessConfig, RunConfig,
+from ..config.schema import (CameraConfig, GeneratorConfig, NetworkConfig, ObservationConfig, PreprocessConfig, RunConfig,
                      StageConfig, TaskConfig)
-from .errors import CheckpointError, ConfigError, RunDirError
+from ..errors import CheckpointError, ConfigError, RunDirError
+from ..envs.spec import EnvSpec
 from .policy import ActorCritic
-from .strictyaml import build, check, load_yaml, to_dict
+from ..config.strictyaml import build, check, load_yaml, to_dict
 
 
 @dataclass(frozen=True)
@@ -80,8 +81,8 @@ class DistillConfig:
 
 
 def load_distill_config(path: Path) -> DistillConfig:
-    from .data import shipped
-    from .worldgen import check_world
+    from ..data import shipped
+    from ..sim.worldgen import check_world
 
     path = shipped(path, "curricula")
     config = build(DistillConfig, load_yaml(path), path)
@@ -140,24 +141,19 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
 
 
 def _env(config: DistillConfig, world: str, teacher_obs: ObservationConfig, train: bool):
-    from .env import DepthNavEnv
-
+    """The collection env: the student's depth observation, which also keeps the teacher's (privileged_obs)
+    with the teacher's range sensor and temporal context."""
     task = replace(config.task, max_episode_steps=config.episode_steps)
-    # the depth env also carries the teacher's range sensor (privileged_obs) with the teacher's settings
-    return DepthNavEnv(world, config.camera, config.preprocess, task, train=train,
-                       observation=replace(teacher_obs, kind="depth"), generator=config.generator, privileged=True,
-                       sim=config.sim)
+    return EnvSpec(world, config.camera, config.preprocess, task, train=train, observation=replace(teacher_obs, kind="depth"),
+                   generator=config.generator, sim=config.sim, privileged=True).make()
 
 
-def _validate(config: DistillConfig, student: ActorCritic, observation: ObservationConfig) -> list[str]:
+def _validate(config: DistillConfig, student: ActorCritic, student_config: RunConfig) -> list[str]:
     """Outcomes of the student on the validation episodes (seeds 0.., deterministic, the same every round)."""
-    from .evaluate import EvalSetup, LearnedController, evaluate
+    from ..evaluation.evaluate import LearnedController, eval_spec, evaluate
 
-    steps = int(round(config.validation_time_s * config.task.control_hz))
-    setup = EvalSetup(config.camera, config.preprocess, replace(config.task, max_episode_steps=steps), observation,
-                      config.sim)
-    results, _ = evaluate(config.validation_world, LearnedController(student), setup, config.validation_episodes,
-                          seed=0, workers=config.workers)
+    spec = eval_spec(student_config, config.validation_world, config.validation_time_s, config.sim)
+    results, _ = evaluate(spec, LearnedController(student), config.validation_episodes, seed=0, workers=config.workers)
     return [r.outcome for r in results]
 
 
@@ -207,7 +203,7 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
             loss = _fit(student, optimizer, np.concatenate(data_obs), np.concatenate(data_act), config)
             fit_s = time.perf_counter() - t0
             t0 = time.perf_counter()
-            outcomes = _validate(config, student, student_config.observation)
+            outcomes = _validate(config, student, student_config)
             val_s = time.perf_counter() - t0
             success = float(np.mean([o == "success" for o in outcomes]))
             collision = float(np.mean([o == "collision" for o in outcomes]))
@@ -226,7 +222,7 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
     summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher,
                "teacher_sha256": ckpt.sha256(Path(config.teacher))}
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
-    from .plots import distill_curve
+    from ..evaluation.plots import distill_curve
 
     distill_curve(rows, run_dir / "distill_curve.png")
     return summary

@@ -12,8 +12,8 @@ import numpy as np
 import torch
 import torch.nn as nn
 
-from .config import PPOConfig
-from .errors import TrainingDiverged
+from ..config.schema import PPOConfig
+from ..errors import TrainingDiverged
 from .policy import ActorCritic
 
 

@@ -1,14 +1,14 @@
 """The robot-side runtime: an exported model and its contract, with numpy, OpenCV and ONNX Runtime only.
 
 No torch, no pybullet (a test imports this module in a clean subprocess to prove it). A frame goes
-through the very same preprocessing code as in training (depthnav.preprocess), with the parameters
+through the very same preprocessing code as in training (depthnav.runtime.preprocess), with the parameters
 the contract stores, then the ONNX actor returns (v, w) already inside the robot's limits.
 
     nav = Navigator.from_export("export/")
     v, w = nav.act(depth_frame_uint16_mm)   # e.g. a RealSense D455 frame, 0 = no data
 
 A policy trained with temporal context (contract "history") gets the same stack of recent frames the
-env built in training: the Navigator keeps them (depthnav.history), one frame per control step; call
+env built in training: the Navigator keeps them (depthnav.runtime.history), one frame per control step; call
 `reset()` when the robot starts a new run.
 """
 
@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 import onnxruntime as ort
 
-from .errors import FrameError, RunDirError
+from ..errors import FrameError, RunDirError
 from .history import History
 from .preprocess import Pipeline, PipelineParams
 

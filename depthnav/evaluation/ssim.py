@@ -21,16 +21,16 @@ import cv2
 import numpy as np
 from skimage.metrics import structural_similarity
 
-from .camera import DepthCamera, apply_artefacts, render_size
-from .fastsim import FastCamera, FastRobot
-from .config import ArtefactConfig, CameraConfig, PreprocessConfig
-from .env import DepthNavEnv, pipeline_params
-from .quiet_pybullet import p
-from .robot import Pose
-from .worldgen import split_of
+from ..sim.camera import DepthCamera, apply_artefacts, render_size
+from ..sim.fastsim import FastCamera, FastRobot
+from ..config.schema import ArtefactConfig, CameraConfig, PreprocessConfig
+from ..envs.env import DepthNavEnv, pipeline_params
+from ..sim.quiet_pybullet import p
+from ..sim.robot import Pose
+from ..sim.worldgen import split_of
 
 POSES_PER_WORLD = 50  # generated splits: a new world every 50 poses
-from .preprocess import Pipeline, depth_to_gray, resize
+from ..runtime.preprocess import Pipeline, depth_to_gray, resize
 
 
 def ssim(a: np.ndarray, b: np.ndarray) -> float:

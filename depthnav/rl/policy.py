@@ -23,7 +23,7 @@ import torch
 import torch.nn as nn
 import torch.nn.functional as F
 
-from .config import NetworkConfig
+from ..config.schema import NetworkConfig
 
 LOG_STD_FLOOR = 1e-3
 torch.distributions.Distribution.set_default_validate_args(False)  # argument checks cost more than the math here

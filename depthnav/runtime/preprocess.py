@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
-from .errors import FrameError
+from ..errors import FrameError
 
 
 @dataclass(frozen=True)

@@ -15,29 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import WorkerFailed
-from .config import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
-
-
-@dataclass
-class EnvSpec:
-    """What a worker needs to build its env (plain, picklable data)."""
-
-    world: str
-    camera: CameraConfig
-    preprocess: PreprocessConfig
-    task: TaskConfig
-    train: bool = True
-    observation: ObservationConfig = field(default_factory=ObservationConfig)
-    generator: GeneratorConfig | None = None
-    sim: str = "pybullet"
-
-    def make(self):
-        """The env this spec describes (imported here: workers never need torch)."""
-        from .env import DepthNavEnv
-
-        return DepthNavEnv(self.world, self.camera, self.preprocess, self.task, self.train, self.observation, self.generator,
-                           sim=self.sim)
+from ..errors import WorkerFailed
+from .spec import EnvSpec
 
 
 @dataclass

@@ -1,0 +1,1 @@
+"""Strict YAML loading and the frozen run configs (curricula, worlds, generator, stages)."""

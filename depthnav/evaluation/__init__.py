@@ -1,0 +1,1 @@
+"""Measuring: evaluation against baselines, plots, video, SSIM and backend checks, bench."""

@@ -1,0 +1,1 @@
+"""Learning: the actor-critic, PPO, the curriculum trainer, checkpoints, DAgger distillation, export."""
