@@ -73,6 +73,35 @@ def test_a_corrupt_z_buffer_becomes_holes_not_an_exception(monkeypatch):
     env.close()
 
 
+@pytest.mark.parametrize("world", ["maze", "corridor", "procedural:validation"])
+def test_soak_wall_hugging_and_corner_cutting_frames_stay_finite(world):
+    """Poses within 1-5 cm of touching a wall or obstacle (hugging walls, cutting corners), every yaw, then a
+    step from each: no frame raises or carries NaN/inf into the observation, on PyBullet's native and direct
+    renders (the defect: a trained policy reached a state whose frame held NaN, mid-run)."""
+    from dataclasses import replace
+
+    from depthnav.config.schema import CameraConfig
+    from depthnav.sim.robot import RADIUS_M, Pose
+
+    rng = np.random.default_rng(0)
+    for render, poses in (("direct", 400), ("native", 15)):
+        env = DepthNavEnv(world, replace(CameraConfig(), render=render), train=True)
+        env.reset(seed=1)
+        done = 0
+        while done < poses:
+            x, y = rng.uniform(0, env.world.width_m), rng.uniform(0, env.world.height_m)
+            near = rng.uniform(0.01, 0.05)
+            if not env.world.is_free(x, y, RADIUS_M) or env.world.is_free(x, y, RADIUS_M + near):
+                continue
+            env.robot.set_pose(Pose(x, y, rng.uniform(-np.pi, np.pi)))
+            if env.robot.contacts():
+                continue
+            obs, *_ = env.step(np.array([rng.uniform(0, 0.22), rng.uniform(-0.5, 0.5)], np.float32))
+            assert np.isfinite(obs).all() and np.isfinite(env.last_depth).all()
+            done += 1
+        env.close()
+
+
 def test_a_worker_exception_reaches_the_parent_naming_the_env(monkeypatch):
     from depthnav.config.schema import CameraConfig, PreprocessConfig, TaskConfig
     from depthnav.errors import WorkerFailed
