@@ -391,11 +391,12 @@ def _print_bench(r: dict) -> None:
             f"{k.removesuffix('_fast_vs_pybullet')} {v:.1f}x" for k, v in s.items() if k.endswith("_fast_vs_pybullet")))
         console.print("generated world reset (new world): " + ", ".join(
             f"{k.removeprefix('procedural_').removesuffix('_reset_ms')} {v:.1f} ms" for k, v in s.items() if k.endswith("_ms")))
-    if "train" in r:
-        t = r["train"]
-        console.print(f"train ({t['workers']} workers x {t['envs'] // t['workers']} envs, rollout {t['rollout_steps']}, "
-                      f"{t['epochs']} epochs): total {t['total_steps_per_s']:.0f} steps/s, collection "
-                      f"{t['collection_steps_per_s']:.0f}, update {t['update_steps_per_s']:.0f}")
+    for key in ("train", "train_fast"):
+        if key in r:
+            t = r[key]
+            console.print(f"train on {t['sim']} ({t['workers']} workers x {t['envs'] // t['workers']} envs, rollout "
+                          f"{t['rollout_steps']}, {t['epochs']} epochs): total {t['total_steps_per_s']:.0f} steps/s, "
+                          f"collection {t['collection_steps_per_s']:.0f}, update {t['update_steps_per_s']:.0f}")
 
 
 @app.command()

@@ -14,6 +14,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 from typing import Any, Callable
 
@@ -99,7 +100,6 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
     """Env steps/s (contact + render + pipeline, resets included) on one core, per world, render path and
     backend: PyBullet direct, the fast backend (fastsim.py) and PyBullet native, measured in turns (three
     rounds each, medians) so the fast/PyBullet ratio holds on a noisy machine."""
-    from dataclasses import replace
 
     from ..config.schema import CameraConfig
     from ..envs.env import DepthNavEnv
@@ -153,8 +153,9 @@ def procedural_figures(resets: int) -> dict[str, Any]:
     return out
 
 
-def train_figures(curriculum: Path, rollouts: int) -> dict[str, Any]:
-    """Training throughput with the paper's schedule: collection, 10-epoch update and total steps/s."""
+def train_figures(curriculum: Path, rollouts: int, sim: str = "pybullet") -> dict[str, Any]:
+    """Training throughput with the curriculum's schedule (first stage, on backend `sim`): collection,
+    update and total steps/s."""
     from ..config.schema import load_run_config
     from ..rl.train import Progress, Trainer, env_spec, stage_seeds
     from ..envs.vecenv import VecEnv
@@ -162,7 +163,7 @@ def train_figures(curriculum: Path, rollouts: int) -> dict[str, Any]:
     config = load_run_config(curriculum)
     with tempfile.TemporaryDirectory() as tmp:
         trainer = Trainer(config, Path(tmp), Progress(max_steps=None), lambda r: None)
-        stage = config.stages[0]
+        stage = replace(config.stages[0], sim=sim)
         vec = VecEnv(env_spec(config, stage), trainer.workers, config.ppo.envs_per_worker)
         try:
             obs = vec.reset(stage_seeds(config, 0, trainer.n_envs))
@@ -179,7 +180,7 @@ def train_figures(curriculum: Path, rollouts: int) -> dict[str, Any]:
             vec.close()
     n = config.ppo.rollout_steps
     c, u = float(np.median(collect)), float(np.median(update))
-    return {"rollout_steps": n, "epochs": config.ppo.epochs, "minibatch": config.ppo.minibatch_size,
+    return {"sim": sim, "rollout_steps": n, "epochs": config.ppo.epochs, "minibatch": config.ppo.minibatch_size,
             "workers": trainer.workers, "envs": trainer.n_envs, "update_threads": config.ppo.threads,
             "collection_steps_per_s": n / c, "update_steps_per_s": n / u, "total_steps_per_s": n / (c + u)}
 
@@ -209,7 +210,7 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
             ckpt.save(checkpoint, ckpt.policy_payload(policy, config))
         shape = policy.input_shape
         ours = model_figures("policy", DeterministicActor(policy), shape, folder, calls)
-        resnet = model_figures("resnet18", ResNet18Actor(), shape, folder, max(50, calls // 4))
+        resnet = model_figures("resnet18", ResNet18Actor(in_channels=shape[0]), shape, folder, max(50, calls // 4))
         report["policy"], report["resnet18"] = ours, resnet
         report["speedup_vs_resnet18"] = {k: resnet[k]["p50"] / ours[k]["p50"]
                                          for k in ("torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms")}
@@ -221,6 +222,8 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
         report["sim"] = sim_figures(300 if quick else 3000, 5 if quick else 40)
     if train:
         report["train"] = train_figures(curriculum, 1 if quick else 3)
+        if sim:  # the same schedule on the fast backend, in the same run
+            report["train_fast"] = train_figures(curriculum, 1 if quick else 3, "fast")
     return report
 
 
