@@ -17,7 +17,7 @@ from rich.console import Console
 from .errors import DepthnavError, TrainingDiverged, WorkerFailed
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Depth-only robot navigation learned by PPO: train, resume, eval, ssim-check, bench, export.")
+                  help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, sweep, ssim-check, bench, export.")
 console = Console()
 err = Console(stderr=True, soft_wrap=True)  # one error, one line: never wrapped
 
@@ -262,6 +262,32 @@ def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path])
 
         json_path.write_text(json.dumps({"frames": len(actions), "latency_ms": latency.tolist(),
                                          "actions": actions.tolist()}, indent=2))
+
+
+@app.command()
+@cli_errors
+def sweep(
+    sweep_file: Annotated[Path, typer.Argument(help="sweep YAML: base curriculum, rows of --set overrides, seeds, eval")],
+    out: Annotated[Optional[Path], typer.Option(help="output folder (default sweeps/<file>)")] = None,
+    address: Annotated[Optional[str], typer.Option(help="join a Ray cluster (default RAY_ADDRESS, else a local Ray)")] = None,
+) -> None:
+    """Seed x setting grid on Ray: each trial a resumable train run plus its eval; unfinished trials rerun."""
+    from .evaluation.sweep import load_sweep, sweep as run
+
+    config = load_sweep(sweep_file)
+    out = out or Path("sweeps") / sweep_file.stem
+
+    def report(c: dict) -> None:
+        line = f"trials: {c['done']} done, {c['running']} running, {c['failed']} failed of {c['total']}"
+        if c.get("last"):
+            line += f"  (last: {c['last']} {c['last_status']}{': ' + c['error'] if c.get('error') else ''})"
+        console.print(line, highlight=False)
+
+    aggregate = run(config, out, address, report)
+    console.print((out / "sweep.md").read_text(), highlight=False)
+    console.print(f"wrote {out}/sweep.json, sweep.md, sweep.png")
+    if any(r["failed"] for r in aggregate["rows"]):
+        raise typer.Exit(1)
 
 
 world_app = typer.Typer(no_args_is_help=True, help="Look at worlds: hand-written ones and the procedural splits.")

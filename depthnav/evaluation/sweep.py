@@ -1,0 +1,317 @@
+"""depthnav sweep: a grid of settings x seeds, each trial an ordinary resumable `train` run plus its `eval`, on Ray.
+
+Why Ray core (tasks) and not Ray Tune: a trial here is already a complete program with its own
+checkpointing, resume and stop rules (the curriculum's), and its result is an evaluation after
+training, not a metric stream to schedule on. Tune would add a second checkpoint and trial-state
+system beside the project's; tasks add nothing but placement. `ray.init()` starts a local Ray
+(no dashboard) by default; `--address` (or RAY_ADDRESS) joins a cluster. On a cluster the output
+folder must be on storage every node sees (a shared file system), as run directories are the state.
+
+A trial's folder is OUT/<row>/seed<N>/: `run/` (the train run directory) and `trial.json` (written
+last, when its evaluation is done). A sweep started again skips trials with a trial.json, resumes
+those with a checkpoint (`depthnav resume`, exact) and starts the others; a failing trial is
+reported with its error and the others go on. Results: OUT/sweep.json, sweep.md and sweep.png
+(success per row and eval world, mean over seeds with a 95% t-interval).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+import traceback
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Optional
+
+import numpy as np
+
+from ..config.strictyaml import build, check, load_yaml
+from ..errors import ConfigError
+
+
+@dataclass(frozen=True)
+class RowConfig:
+    name: str
+    set: tuple[str, ...] = ()  # --set overrides of the base curriculum
+
+    def __post_init__(self) -> None:
+        check(bool(self.name) and all(ch.isalnum() or ch in "-_." for ch in self.name), "name",
+              f"must be a folder-safe name (letters, digits, - _ .), got '{self.name}'")
+        for item in self.set:
+            check("=" in item, "set", f"each override is KEY.PATH=VALUE, got '{item}'")
+
+
+@dataclass(frozen=True)
+class SweepEvalConfig:
+    worlds: tuple[str, ...] = ("unseen",)
+    episodes: int = 50
+    time_limit_s: float = 180.0
+    checkpoint: str = "best"  # best | latest | best_validation: which of the run's checkpoints is evaluated
+
+    def __post_init__(self) -> None:
+        check(len(self.worlds) >= 1, "worlds", "needs at least one world")
+        check(self.episodes >= 1, "episodes", f"must be >= 1, got {self.episodes}")
+        check(self.time_limit_s > 0, "time_limit_s", f"must be > 0, got {self.time_limit_s}")
+        check(self.checkpoint in ("best", "latest", "best_validation"), "checkpoint",
+              f"must be best, latest or best_validation, got '{self.checkpoint}'")
+
+
+@dataclass(frozen=True)
+class SweepConfig:
+    curriculum: str
+    rows: tuple[RowConfig, ...]
+    seeds: tuple[int, ...] = (0, 1, 2)
+    max_steps: Optional[int] = None  # per trial: one fixed budget for every row
+    eval: SweepEvalConfig = field(default_factory=SweepEvalConfig)
+    cpus_per_trial: float = 1.0  # Ray resources of one trial; its trainer gets max(1, int(cpus)) workers
+
+    def __post_init__(self) -> None:
+        check(len(self.rows) >= 1, "rows", "needs at least one row")
+        names = [r.name for r in self.rows]
+        check(len(set(names)) == len(names), "rows", f"row names must be distinct, got {names}")
+        check(len(self.seeds) >= 1 and len(set(self.seeds)) == len(self.seeds), "seeds", "needs distinct seeds")
+        check(self.max_steps is None or self.max_steps >= 1, "max_steps", f"must be >= 1, got {self.max_steps}")
+        check(self.cpus_per_trial > 0, "cpus_per_trial", f"must be > 0, got {self.cpus_per_trial}")
+
+
+@dataclass(frozen=True)
+class Trial:
+    row: str
+    seed: int
+    overrides: tuple[str, ...]
+
+    @property
+    def key(self) -> str:
+        return f"{self.row}/seed{self.seed}"
+
+
+def load_sweep(path: Path) -> SweepConfig:
+    """The sweep file, strictly: unknown keys, wrong types, bad overrides or worlds are one ConfigError."""
+    from ..config.schema import load_run_config
+    from ..sim.worldgen import check_world
+
+    config = build(SweepConfig, load_yaml(path), path)
+    base = Path(config.curriculum)
+    if not base.is_absolute() and not base.exists():
+        base = path.parent / base  # relative to the sweep file
+    config = SweepConfig(**{**config.__dict__, "curriculum": str(base.resolve())})  # Ray workers start elsewhere
+    for i, row in enumerate(config.rows):
+        try:
+            load_run_config(base, list(row.set), config.seeds[0])
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: rows[{i}] ({row.name}): {exc}") from None
+    for i, world in enumerate(config.eval.worlds):
+        try:
+            check_world(world)
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: eval.worlds[{i}]: {exc}") from None
+    return config
+
+
+def trials(config: SweepConfig) -> list[Trial]:
+    return [Trial(row.name, seed, row.set) for row in config.rows for seed in config.seeds]
+
+
+def trial_dir(out: Path, trial: Trial) -> Path:
+    return out / trial.row / f"seed{trial.seed}"
+
+
+def run_trial(config: SweepConfig, trial: Trial, out: str) -> dict:
+    """One trial, start to end, in this process: train (or resume, or skip when trained), then evaluate each
+    world. Returns the trial's record, also written as trial.json; an exception becomes an error record."""
+    import socket
+
+    folder = trial_dir(Path(out), trial)
+    folder.mkdir(parents=True, exist_ok=True)
+    record = {"row": trial.row, "seed": trial.seed, "host": socket.gethostname(), "pid": os.getpid(),
+              "node": _node_id()}
+    started = time.perf_counter()
+    try:
+        record.update(_train_and_eval(config, trial, folder))
+        record["status"] = "done"
+    except BaseException as exc:  # noqa: BLE001 - a trial's failure is its result, the sweep goes on
+        record.update(status="failed", error=f"{type(exc).__name__}: {exc}".splitlines()[0],
+                      traceback=traceback.format_exc(limit=5))
+    record["wall_s"] = time.perf_counter() - started
+    if record["status"] == "done":
+        _write_json(folder / "trial.json", record)
+    return record
+
+
+def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
+    from ..config.schema import load_run_config
+    from ..rl import train as training
+    from ..rl.checkpoint import load_policy
+    from .evaluate import LearnedController, eval_spec, evaluate, summarize
+
+    run_dir = folder / "run"
+    workers = max(1, int(config.cpus_per_trial))
+    summary_file = run_dir / "summary.json"
+    trained = summary_file.exists() and _complete(json.loads(summary_file.read_text()))
+    resumed = False
+    if not trained:
+        if (run_dir / "checkpoints" / "latest.pt").exists():
+            training.resume(run_dir, lambda r: None)
+            resumed = True
+        else:
+            run_config = load_run_config(Path(config.curriculum), [*trial.overrides, f"ppo.workers={workers}"], trial.seed)
+            training.start(run_config, run_dir, config.max_steps, True, lambda r: None)
+    summary = json.loads(summary_file.read_text())
+    policy, run_config, _ = load_policy(run_dir / "checkpoints" / f"{config.eval.checkpoint}.pt")
+    evals = {}
+    for world in config.eval.worlds:
+        spec = eval_spec(run_config, world, config.eval.time_limit_s)
+        results, timing = evaluate(spec, LearnedController(policy), config.eval.episodes, _eval_seed(world))
+        report = summarize(results, {"world": world, **timing})
+        evals[world] = {k: report[k] for k in ("success_rate", "success_ci95", "collision_rate", "timeout_rate")}
+    return {"resumed": resumed, "steps": summary["steps"], "episodes": summary["episodes"],
+            "converged_stages": sum(bool(s.get("converged")) for s in summary["stages"]),
+            "stages": len(run_config.stages), "eval": evals}
+
+
+def _complete(summary: dict) -> bool:
+    return bool(summary.get("finished")) or (summary.get("max_steps") is not None and summary["steps"] >= summary["max_steps"])
+
+
+def _eval_seed(world: str) -> int:
+    """The seeds depthnav eval uses: 10000.. on named worlds and the test split, 0.. on validation."""
+    return 0 if world == "procedural:validation" else 10_000
+
+
+def _node_id() -> str | None:
+    try:
+        import ray
+
+        return ray.get_runtime_context().get_node_id() if ray.is_initialized() else None
+    except Exception:  # noqa: BLE001 - outside Ray
+        return None
+
+
+def _write_json(path: Path, data: dict) -> None:
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(data, indent=2))
+    os.replace(tmp, path)
+
+
+# -- the sweep --------------------------------------------------------------------------------------------
+def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callable[[dict], None]) -> dict:
+    """Run every unfinished trial as a Ray task; aggregate every finished one. Returns the aggregate."""
+    import ray
+
+    out.mkdir(parents=True, exist_ok=True)
+    todo = [t for t in trials(config) if not (trial_dir(out, t) / "trial.json").exists()]
+    records = {t.key: json.loads((trial_dir(out, t) / "trial.json").read_text())
+               for t in trials(config) if t not in todo}
+    counts = {"done": len(records), "running": 0, "failed": 0, "total": len(trials(config))}
+    progress(dict(counts))
+    if todo:
+        address = address or os.environ.get("RAY_ADDRESS")
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(include_dashboard=False, log_to_driver=False)
+        try:
+            task = ray.remote(num_cpus=config.cpus_per_trial, max_retries=0)(run_trial)
+            pending = {task.remote(config, t, str(out.resolve())): t for t in todo}
+            counts["running"] = len(pending)
+            progress(dict(counts))
+            while pending:
+                ready, _ = ray.wait(list(pending), num_returns=1)
+                trial = pending.pop(ready[0])
+                try:
+                    record = ray.get(ready[0])
+                except Exception as exc:  # noqa: BLE001 - the task's process died (a node went away)
+                    record = {"row": trial.row, "seed": trial.seed, "status": "failed",
+                              "error": f"{type(exc).__name__}: {exc}".splitlines()[0]}
+                records[trial.key] = record
+                counts["running"] = len(pending)
+                counts["done" if record["status"] == "done" else "failed"] += 1
+                progress({**counts, "last": trial.key, "last_status": record["status"], "error": record.get("error")})
+        finally:
+            ray.shutdown()
+    aggregate = aggregate_records(config, records)
+    write_reports(aggregate, out)
+    return aggregate
+
+
+def _interval(values: list[float]) -> tuple[float, float, float]:
+    """Mean and 95% t-interval across seeds (a single seed: no interval)."""
+    from scipy import stats
+
+    mean = float(np.mean(values))
+    if len(values) < 2:
+        return mean, mean, mean
+    half = float(stats.t.ppf(0.975, len(values) - 1) * np.std(values, ddof=1) / math.sqrt(len(values)))
+    return mean, mean - half, mean + half
+
+
+def aggregate_records(config: SweepConfig, records: dict[str, dict]) -> dict:
+    rows = []
+    for row in config.rows:
+        done = [records[f"{row.name}/seed{s}"] for s in config.seeds
+                if records.get(f"{row.name}/seed{s}", {}).get("status") == "done"]
+        failed = [records[f"{row.name}/seed{s}"] for s in config.seeds
+                  if records.get(f"{row.name}/seed{s}", {}).get("status") == "failed"]
+        entry = {"row": row.name, "set": list(row.set), "seeds_done": [r["seed"] for r in done],
+                 "failed": [{"seed": r["seed"], "error": r.get("error")} for r in failed], "success": {}}
+        for world in config.eval.worlds:
+            values = [r["eval"][world]["success_rate"] for r in done]
+            if values:
+                mean, lo, hi = _interval(values)
+                entry["success"][world] = {"mean": mean, "ci95": [lo, hi], "per_seed": values}
+        if done:
+            mean, lo, hi = _interval([float(r["episodes"]) for r in done])
+            entry["episodes"] = {"mean": mean, "ci95": [lo, hi]}
+            entry["converged"] = f"{sum(r['converged_stages'] == r['stages'] for r in done)}/{len(done)}"
+        rows.append(entry)
+    return {"curriculum": config.curriculum, "seeds": list(config.seeds), "max_steps": config.max_steps,
+            "eval": {"worlds": list(config.eval.worlds), "episodes": config.eval.episodes,
+                     "checkpoint": config.eval.checkpoint},
+            "rows": rows, "wall_s_per_trial": _median([r.get("wall_s") for r in records.values()])}
+
+
+def _median(values: list) -> float | None:
+    values = [v for v in values if v is not None]
+    return float(np.median(values)) if values else None
+
+
+def write_reports(aggregate: dict, out: Path) -> None:
+    """sweep.json, sweep.md (a markdown table) and sweep.png (rows x success with intervals)."""
+    _write_json(out / "sweep.json", aggregate)
+    worlds = aggregate["eval"]["worlds"]
+    lines = [f"| row | seeds | {' | '.join(f'success on {w}' for w in worlds)} | episodes | converged |",
+             "|---" * (4 + len(worlds)) + "|"]
+    for r in aggregate["rows"]:
+        cells = []
+        for w in worlds:
+            s = r["success"].get(w)
+            cells.append("n/a" if s is None else f"{s['mean']:.0%} ({s['ci95'][0]:.0%}-{s['ci95'][1]:.0%})")
+        episodes = "n/a" if r.get("episodes") is None else f"{r['episodes']['mean']:.0f}"
+        lines.append(f"| {r['row']} | {len(r['seeds_done'])} | {' | '.join(cells)} | {episodes} | "
+                     f"{r.get('converged', 'n/a')} |")
+    (out / "sweep.md").write_text("\n".join(lines) + "\n")
+    from .plots import plt
+
+    fig, ax = plt.subplots(figsize=(1.6 + 1.4 * len(aggregate["rows"]), 3.6), dpi=100)
+    width = 0.8 / len(worlds)
+    for k, w in enumerate(worlds):
+        xs, means, errs = [], [], [[], []]
+        for i, r in enumerate(aggregate["rows"]):
+            s = r["success"].get(w)
+            if s is None:
+                continue
+            xs.append(i + (k - (len(worlds) - 1) / 2) * width)
+            means.append(s["mean"])
+            errs[0].append(s["mean"] - s["ci95"][0])
+            errs[1].append(s["ci95"][1] - s["mean"])
+        ax.bar(xs, means, width, yerr=errs, capsize=3, label=w)
+    ax.set_xticks(range(len(aggregate["rows"])), [r["row"] for r in aggregate["rows"]], rotation=20)
+    ax.set_ylim(0, 1)
+    ax.set_ylabel("success rate")
+    ax.set_title(f"sweep: mean of {len(aggregate['seeds'])} seeds, 95% t-interval")
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out / "sweep.png")
+    plt.close(fig)
