@@ -5,7 +5,7 @@
 # recover from its own mistakes, not repeat the action it reads from frame differences.
 # Collection and validation run on the fast backend (fastsim.py, validated against PyBullet); held-out
 # evaluation runs on PyBullet.
-teacher: runs/teacher-history-seed0/checkpoints/best_validation.pt
+teacher: checkpoints/teacher-history.pt
 worlds: [maze, corridor, procedural:train]
 rounds: 6
 frames_per_round: 30000

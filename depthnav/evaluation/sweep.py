@@ -7,8 +7,8 @@ system beside the project's; tasks add nothing but placement. `ray.init()` start
 (no dashboard) by default; `--address` (or RAY_ADDRESS) joins a cluster. On a cluster the output
 folder must be on storage every node sees (a shared file system), as run directories are the state.
 
-A trial's folder is OUT/<row>/seed<N>/: `run/` (the train run directory) and `trial.json` (written
-last, when its evaluation is done). A sweep started again skips trials with a trial.json, resumes
+A trial's folder is OUT/<row>/seed<N>/: `run/` (the train run directory), `started.json` (host,
+process and Ray node of its latest attempt) and `trial.json` (written last, when its evaluation is done). A sweep started again skips trials with a trial.json, resumes
 those with a checkpoint (`depthnav resume`, exact) and starts the others; a failing trial is
 reported with its error and the others go on. Results: OUT/sweep.json, sweep.md and sweep.png
 (success per row and eval world, mean over seeds with a 95% t-interval).
@@ -127,6 +127,7 @@ def run_trial(config: SweepConfig, trial: Trial, out: str) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     record = {"row": trial.row, "seed": trial.seed, "host": socket.gethostname(), "pid": os.getpid(),
               "node": _node_id()}
+    _write_json(folder / "started.json", record)  # where the trial runs (or ran last): host, process, Ray node
     started = time.perf_counter()
     try:
         record.update(_train_and_eval(config, trial, folder))
