@@ -1,14 +1,16 @@
-teacher: checkpoints/teacher.pt
+teacher: checkpoints/teacher-progress.pt
 worlds:
 - maze
 - corridor
 - procedural:train
-rounds: 4
-frames_per_round: 25000
+rounds: 6
+frames_per_round: 30000
 beta:
 - 1.0
 - 0.5
 - 0.25
+- 0.0
+- 0.0
 - 0.0
 epochs: 3
 lr: 0.001
@@ -16,10 +18,11 @@ batch_size: 256
 student_std: 0.3
 episode_steps: 1000
 validation_world: procedural:validation
-validation_episodes: 20
-validation_time_s: 120.0
+validation_episodes: 30
+validation_time_s: 180.0
 workers: 2
 threads: 2
+sim: fast
 seed: 0
 network:
   conv1_channels: 8
@@ -80,4 +83,5 @@ task:
   depth_rule_value: 7
   depth_rule_fraction: 0.05
   action_latency_steps: 0
+  progress_reward: 0.0
 generator: null
