@@ -22,5 +22,5 @@ stages:
     world: procedural:train
     sim: fast
     generator: {every_episodes: 4}
-    max_steps: 1000000
-    target: {metric: validation_success, threshold: 0.95, episodes: 30, every_updates: 15, time_limit_s: 180}
+    max_steps: 300000
+    target: {metric: validation_success, threshold: 0.95, episodes: 30, every_updates: 10, time_limit_s: 180}
