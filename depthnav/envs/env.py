@@ -16,6 +16,10 @@ teacher's observation of the current state, for distillation.
 ``world: procedural:<split>`` draws generated worlds (worldgen.py); training may randomize the sensor per
 episode (camera.randomize) and delay commands by a step (task.action_latency_steps); task.progress_reward
 adds a privileged shortest-path progress term for a teacher.
+
+``observation.history`` stacks the last observations (runtime/history.py; with ``privileged=True`` the
+teacher's stack is kept beside a depth env's own, for distillation). ``sim="fast"`` swaps PyBullet's
+camera and contact checks for the ray-casting backend (sim/fastsim.py); everything else is shared.
 """
 
 from __future__ import annotations
