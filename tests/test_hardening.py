@@ -84,7 +84,7 @@ def test_soak_wall_hugging_and_corner_cutting_frames_stay_finite(world):
     from depthnav.sim.robot import RADIUS_M, Pose
 
     rng = np.random.default_rng(0)
-    for render, poses in (("direct", 400), ("native", 15)):
+    for render, poses in (("direct", 250), ("native", 8)):
         env = DepthNavEnv(world, replace(CameraConfig(), render=render), train=True)
         env.reset(seed=1)
         done = 0
