@@ -55,11 +55,15 @@ def _obstacle_table(world: World) -> np.ndarray:
 
 
 def _wall_grids(world: World) -> tuple[np.ndarray, np.ndarray]:
-    """Wall cells (row = y / cell, south first) and their special-surface flag."""
-    rows = world.rows[::-1]
-    wall = np.array([[ch in GRID_CHARS for ch in row] for row in rows], np.bool_)
-    special = np.array([[ch in GRID_CHARS and GRID_CHARS[ch] != "normal" for ch in row] for row in rows], np.bool_)
-    return wall, special
+    """Wall cells (row = y / cell, south first) and their special-surface flag; cached on the world, as the
+    camera is rebuilt every episode under sensor randomization and the robot shares the grid."""
+    cached = getattr(world, "_fast_walls", None)
+    if cached is None:
+        rows = world.rows[::-1]
+        wall = np.array([[ch in GRID_CHARS for ch in row] for row in rows], np.bool_)
+        special = np.array([[ch in GRID_CHARS and GRID_CHARS[ch] != "normal" for ch in row] for row in rows], np.bool_)
+        cached = world._fast_walls = (wall, special)
+    return cached
 
 
 class FastCamera:
@@ -102,7 +106,6 @@ class FastCamera:
 @numba.njit(cache=True, fastmath=False)
 def _cast(eye, forward, right, up, us, vs, wall, wall_special, cell, wall_h, obstacles, far, depth, mask):
     h_img, w_img = depth.shape
-    rows, cols = wall.shape
     for i in range(h_img):
         for j in range(w_img):
             # a ray with unit forward component: its parameter t is the planar depth itself
