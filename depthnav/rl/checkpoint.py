@@ -9,10 +9,12 @@ Every integer that does not fit 64 bits (numpy's PCG64 state) is stored as a str
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import os
 import random
 import signal
+import threading
 from pathlib import Path
 from typing import Any
 
@@ -57,14 +59,13 @@ def save(path: Path, payload: dict[str, Any]) -> None:
     """Write atomically: a temp file in the same folder, fsync, os.replace. A kill leaves the old file whole.
 
     Ctrl-C is held back while the file is written (a KeyboardInterrupt inside torch.save surfaced as the zip
-    writer's RuntimeError, exit 1); it is delivered as soon as the write is done.
+    writer's RuntimeError, exit 1); it is raised as soon as the write is done.
     """
     payload = {"schema": SCHEMA, "version": VERSION,
                "versions": {"depthnav": __version__, "torch": str(torch.__version__)}, **payload}
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    try:
+    with _ctrl_c_deferred():
         with open(tmp, "wb") as f:
             torch.save(payload, f)
             f.flush()
@@ -75,8 +76,29 @@ def save(path: Path, payload: dict[str, Any]) -> None:
             os.fsync(dir_fd)
         finally:
             os.close(dir_fd)
+
+
+@contextlib.contextmanager
+def _ctrl_c_deferred():
+    """Record a SIGINT during the block and raise it after.
+
+    A Python handler, not a blocked signal mask: with SIGINT blocked in the main thread the kernel hands the
+    signal to a torch worker thread, and CPython 3.11 then never wakes the main thread to raise it (a
+    Ctrl-C lost under load, the run went on to the end and exited 0).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
+    try:
+        yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        signal.signal(signal.SIGINT, previous)
+    if caught and callable(previous):
+        previous(signal.SIGINT, None)  # the default handler raises KeyboardInterrupt
+    elif caught and previous == signal.SIG_DFL:
+        raise KeyboardInterrupt
 
 
 def load(path: Path) -> dict[str, Any]:
