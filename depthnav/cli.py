@@ -161,7 +161,7 @@ def eval_(
     checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/student.pt, else checkpoints/paper.pt)")] = None,
     episodes: Annotated[int, typer.Option(min=1, help="episodes (identical spawns for every policy)")] = 50,
     seed: Annotated[int, typer.Option(help="episode i uses seed + i")] = 10_000,
-    policy: Annotated[str, typer.Option(help="learned | reactive | map")] = "learned",
+    policy: Annotated[str, typer.Option(help="learned | reactive | map | expert (the map planner's cost-to-go field, the DAgger expert)")] = "learned",
     stochastic: Annotated[bool, typer.Option(help="sample actions instead of using the means")] = False,
     time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write the report as JSON")] = None,
@@ -180,8 +180,8 @@ def eval_(
     from .rl.checkpoint import load_policy
     from .sim.worldgen import check_world
 
-    if policy not in ("learned", "reactive", "map"):
-        raise typer.BadParameter(f"expected learned, reactive or map, got '{policy}'", param_hint="--policy")
+    if policy not in ("learned", "reactive", "map", "expert"):
+        raise typer.BadParameter(f"expected learned, reactive, map or expert, got '{policy}'", param_hint="--policy")
     if sim not in ("pybullet", "fast"):
         raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
     check_world(world)  # unknown world: a clear error before anything runs

@@ -94,12 +94,81 @@ class MapPlanner:
         self.index = max(self.index, int(np.argmin(d[self.index : self.index + 40])) + self.index)
         ahead = np.nonzero(d[self.index :] > self.lookahead)[0]
         target = self.path[self.index + ahead[0]] if len(ahead) else self.path[-1]
-        err = math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw
-        err = math.atan2(math.sin(err), math.cos(err))
-        w = float(np.clip(2.0 * err, -self.task.w_max, self.task.w_max))
-        if abs(err) > 0.5:
-            return np.array([0.0, w], np.float32)
-        return np.array([self.task.v_max * math.cos(err), w], np.float32)
+        return pursue(pose, target, self.task)
+
+
+def pursue(pose, target, task: TaskConfig) -> np.ndarray:
+    """Pure pursuit toward a target point: turn in place when it is more than 0.5 rad off, else drive and steer."""
+    err = math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw
+    err = math.atan2(math.sin(err), math.cos(err))
+    w = float(np.clip(2.0 * err, -task.w_max, task.w_max))
+    if abs(err) > 0.5:
+        return np.array([0.0, w], np.float32)
+    return np.array([task.v_max * math.cos(err), w], np.float32)
+
+
+class GoalFieldExpert:
+    """The map planner as a DAgger expert: correct from any pose, not only along one planned path.
+
+    One cost-to-go field per world and obstacle layout (Dijkstra from the goal cells, with the map planner's
+    cost for passing near walls); each step descends it `lookahead_m` from the robot and pursues that point.
+    A student driving off the planner's path (which DAgger is for) still gets the planner's answer there.
+    """
+
+    name = "expert"
+
+    def __init__(self, task: TaskConfig, lookahead_m: float = 0.35, margin_m: float = 0.1):
+        self.task, self.lookahead, self.margin = task, lookahead_m, margin_m
+        self.field: np.ndarray | None = None
+        self.layout: tuple | None = None
+
+    def reset(self, env) -> None:
+        world: World = env.world
+        layout = (world.spec.name, tuple(map(tuple, np.round(world.poses, 4))) if len(world.poses) else ())
+        if layout != self.layout:
+            self.field, self.layout = cost_to_go(world, RADIUS_M + self.margin), layout
+
+    def act(self, obs: np.ndarray, env) -> np.ndarray:
+        pose = env.robot.pose
+        rows, cols = self.field.shape
+        r, c = min(rows - 1, max(0, int(pose.y / MAP_RES_M))), min(cols - 1, max(0, int(pose.x / MAP_RES_M)))
+        for _ in range(int(round(self.lookahead / MAP_RES_M))):
+            window = self.field[max(0, r - 1) : r + 2, max(0, c - 1) : c + 2]
+            dr, dc = np.unravel_index(int(np.argmin(window)), window.shape)
+            nr, nc = max(0, r - 1) + dr, max(0, c - 1) + dc
+            if (nr, nc) == (r, c):  # at the goal (or a local minimum): nothing lower nearby
+                break
+            r, c = nr, nc
+        return pursue(pose, ((c + 0.5) * MAP_RES_M, (r + 0.5) * MAP_RES_M), self.task)
+
+
+def cost_to_go(world: World, inflate_m: float) -> np.ndarray:
+    """Cost to the goal region from every 5 cm cell: the planner's near-wall cost on the grown map; inside the
+    grown band a high but finite cost (a robot that strayed there is led out); walls themselves impassable."""
+    from skimage.graph import MCP_Geometric
+
+    grown, walls = world.occupancy_map(inflate_m), world.occupancy_map(0.0)
+    clearance = cv2.distanceTransform((1 - grown).astype(np.uint8), cv2.DIST_L2, 5) * MAP_RES_M
+    cost = np.where(grown > 0, 200.0, 1.0 + 2.0 / (1.0 + 10.0 * clearance))
+    cost[walls > 0] = np.inf
+    goal = goal_cells(world) & (grown == 0)
+    if not goal.any():
+        raise ValueError(f"world {world.spec.name}: no reachable goal cell")
+    field, _ = MCP_Geometric(cost).find_costs(list(zip(*np.nonzero(goal))))
+    return field
+
+
+def goal_cells(world: World) -> np.ndarray:
+    """The goal region ('G' cells) on the 5 cm map."""
+    goal = np.zeros(world.occupancy_map(0.0).shape, bool)
+    k = int(round(world.spec.cell_m / MAP_RES_M))
+    for r, row in enumerate(world.rows):
+        for c, ch in enumerate(row):
+            if ch == "G":
+                y0 = int(round((len(world.rows) - 1 - r) * world.spec.cell_m / MAP_RES_M))
+                x0 = int(round(c * world.spec.cell_m / MAP_RES_M))
+                goal[y0 : y0 + k, x0 : x0 + k] = True
+    return goal
 
 
 def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarray | None:
@@ -109,14 +178,7 @@ def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarr
     clearance = cv2.distanceTransform(free, cv2.DIST_L2, 5) * MAP_RES_M
     cost = 1.0 + 2.0 / (1.0 + 10.0 * clearance)
     rows, cols = occ.shape
-    goal = np.zeros_like(occ, bool)
-    for r, row in enumerate(world.rows):
-        for c, ch in enumerate(row):
-            if ch == "G":
-                y0 = int(round((len(world.rows) - 1 - r) * world.spec.cell_m / MAP_RES_M))
-                x0 = int(round(c * world.spec.cell_m / MAP_RES_M))
-                k = int(round(world.spec.cell_m / MAP_RES_M))
-                goal[y0 : y0 + k, x0 : x0 + k] = True
+    goal = goal_cells(world)
     goal &= occ == 0
     if not goal.any():
         return None

@@ -1,4 +1,4 @@
-"""Evaluation: run a policy (learned, reactive or map) through seeded episodes and summarize them.
+"""Evaluation: run a policy (learned, reactive, map or expert) through seeded episodes and summarize them.
 
 Episode i starts from env.reset(seed=seed + i): the obstacle jitter and the spawn are drawn first
 from that seed, so every policy meets identical episodes. An episode succeeds when the robot is in
@@ -168,12 +168,14 @@ def override(config: RunConfig | None, items: list[str]) -> RunConfig:
 
 
 def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = False) -> Controller:
-    from .baselines import MapPlanner, ReactiveController
+    from .baselines import GoalFieldExpert, MapPlanner, ReactiveController
 
     if kind == "learned":
         return LearnedController(policy, stochastic)
     if kind == "reactive":
         return ReactiveController(spec.camera, spec.preprocess, spec.task)
+    if kind == "expert":
+        return GoalFieldExpert(spec.task)
     return MapPlanner(spec.task)
 
 

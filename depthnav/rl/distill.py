@@ -38,7 +38,7 @@ from ..config.strictyaml import build, check, load_yaml, to_dict
 
 @dataclass(frozen=True)
 class DistillConfig:
-    teacher: str  # a checkpoint trained with observation.kind: ranges
+    teacher: str  # a checkpoint trained with observation.kind: ranges, or `expert` (EXPERT below)
     worlds: tuple[str, ...] = ("maze", "corridor", "procedural:train")  # each worker cycles these per episode
     rounds: int = 6
     frames_per_round: int = 40_000
@@ -86,7 +86,8 @@ def load_distill_config(path: Path) -> DistillConfig:
 
     path = shipped(path, "curricula")
     config = build(DistillConfig, load_yaml(path), path)
-    config = replace(config, teacher=str(shipped(Path(config.teacher), "checkpoints")))
+    if config.teacher != EXPERT:
+        config = replace(config, teacher=str(shipped(Path(config.teacher), "checkpoints")))
     for i, world in enumerate(config.worlds):
         try:
             check_world(world)
@@ -105,17 +106,67 @@ def mean_action(policy: ActorCritic, obs: np.ndarray) -> np.ndarray:
     return policy.squash(policy.distribution(torch.from_numpy(obs[None])).mean)[0].numpy()
 
 
+# -- teachers ------------------------------------------------------------------------------------------------
+EXPERT = "expert"  # the map planner's cost-to-go field (baselines.GoalFieldExpert): ground truth map, pose and goal
+
+
+class _PolicyTeacher:
+    """A ranges policy checkpoint: its deterministic action on the env's privileged observation."""
+
+    def __init__(self, payload: dict, path: str):
+        self.policy, config = ckpt.policy_from(payload, Path(path))
+        self.observation, self.privileged = config.observation, True
+
+    def reset(self, env) -> None:
+        pass
+
+    def act(self, env) -> np.ndarray:
+        return mean_action(self.policy, env.privileged_obs())
+
+
+class _ExpertTeacher:
+    """The map expert: sees what no camera does (the map, the pose, the goal), so it labels every state the
+    student reaches with the planner's way on, including the ones off the planner's own path."""
+
+    def __init__(self, task: TaskConfig):
+        from ..evaluation.baselines import GoalFieldExpert
+
+        self.expert = GoalFieldExpert(task)
+        self.observation, self.privileged = ObservationConfig(kind="ranges"), False
+
+    def reset(self, env) -> None:
+        self.expert.reset(env)
+
+    def act(self, env) -> np.ndarray:
+        return self.expert.act(None, env)
+
+
+def _teacher(config: DistillConfig, payload: dict | None):
+    return _ExpertTeacher(config.task) if payload is None else _PolicyTeacher(payload, config.teacher)
+
+
+def _load_teacher(config: DistillConfig) -> dict | None:
+    """The teacher's checkpoint payload (None for the map expert), checked to be a ranges policy."""
+    if config.teacher == EXPERT:
+        return None
+    payload = ckpt.load(Path(config.teacher))
+    _, tconfig = ckpt.policy_from(payload, Path(config.teacher))
+    if tconfig.observation.kind != "ranges":
+        raise CheckpointError(f"{config.teacher}: not a ranges teacher (observation.kind is {tconfig.observation.kind})")
+    return payload
+
+
 # -- collection (worker processes) ----------------------------------------------------------------------
 def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
     """One worker's share of a round: frames (float16) the student saw and the teacher's actions on them."""
     config, teacher_file, student_state, beta, seed, frames = args
     torch.set_num_threads(1)
-    teacher, tconfig = ckpt.policy_from(teacher_file, Path(config.teacher))
+    teacher = _teacher(config, teacher_file)
     student = ActorCritic(config.network, student_state["shape"], config.task.v_max, config.task.w_max)
     student.load_state_dict(student_state["weights"])
     student.eval()
     rng = np.random.default_rng(seed)
-    envs = [_env(config, world, tconfig.observation, train=True) for world in config.worlds]
+    envs = [_env(config, world, teacher, train=True) for world in config.worlds]
     obs_out = np.zeros((frames, *student.input_shape), np.float16)
     act_out = np.zeros((frames, 2), np.float32)
     stats = {"episodes": 0, "collisions": 0, "teacher_steps": 0}
@@ -123,9 +174,10 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
     while n < frames:
         env = envs[episode % len(envs)]
         obs, _ = env.reset(seed=int(rng.integers(2**31)))
+        teacher.reset(env)
         episode += 1
         for _ in range(config.episode_steps):
-            label, mine = mean_action(teacher, env.privileged_obs()), mean_action(student, obs)
+            label, mine = teacher.act(env), mean_action(student, obs)
             obs_out[n], act_out[n] = obs, label
             n += 1
             use_teacher = rng.random() < beta
@@ -140,12 +192,13 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
     return obs_out, act_out, stats
 
 
-def _env(config: DistillConfig, world: str, teacher_obs: ObservationConfig, train: bool):
-    """The collection env: the student's depth observation, which also keeps the teacher's (privileged_obs)
-    with the teacher's range sensor and temporal context."""
+def _env(config: DistillConfig, world: str, teacher, train: bool):
+    """The collection env: the student's depth observation, which for a policy teacher also keeps the
+    teacher's (privileged_obs) with the teacher's range sensor and temporal context."""
     task = replace(config.task, max_episode_steps=config.episode_steps)
-    return EnvSpec(world, config.camera, config.preprocess, task, train=train, observation=replace(teacher_obs, kind="depth"),
-                   generator=config.generator, sim=config.sim, privileged=True).make()
+    return EnvSpec(world, config.camera, config.preprocess, task, train=train,
+                   observation=replace(teacher.observation, kind="depth"), generator=config.generator, sim=config.sim,
+                   privileged=teacher.privileged).make()
 
 
 def _validate(config: DistillConfig, student: ActorCritic, student_config: RunConfig) -> list[str]:
@@ -160,10 +213,8 @@ def _validate(config: DistillConfig, student: ActorCritic, student_config: RunCo
 # -- the loop ---------------------------------------------------------------------------------------------
 def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[[dict], None]) -> dict:
     """Run every DAgger round; write student.pt (best on validation), latest.pt, metrics.csv, a curve PNG."""
-    teacher_file = ckpt.load(Path(config.teacher))
-    teacher, tconfig = ckpt.policy_from(teacher_file, Path(config.teacher))
-    if tconfig.observation.kind != "ranges":
-        raise CheckpointError(f"{config.teacher}: not a ranges teacher (observation.kind is {tconfig.observation.kind})")
+    teacher_file = _load_teacher(config)
+    teacher = _teacher(config, teacher_file)
     if run_dir.exists() and any(run_dir.iterdir()):
         if not force:
             raise RunDirError(f"{run_dir}: run directory exists; pass --force to start over")
@@ -173,8 +224,8 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
     run_dir.mkdir(parents=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
     torch.manual_seed(config.seed)
-    student_config = config.student_run_config(tconfig.observation)
-    probe = _env(config, config.worlds[0], tconfig.observation, train=False)
+    student_config = config.student_run_config(teacher.observation)
+    probe = _env(config, config.worlds[0], teacher, train=False)
     shape = probe.observation_space.shape
     probe.close()
     student = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
@@ -220,7 +271,7 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
                 ckpt.save(run_dir / "student.pt", {**payload, "distill_round": rnd, "val_success": success})
             report(row)
     summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher,
-               "teacher_sha256": ckpt.sha256(Path(config.teacher))}
+               "teacher_sha256": None if teacher_file is None else ckpt.sha256(Path(config.teacher))}
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
     from ..evaluation.plots import distill_curve
 
