@@ -116,6 +116,7 @@ class _PolicyTeacher:
     def __init__(self, payload: dict, path: str):
         self.policy, config = ckpt.policy_from(payload, Path(path))
         self.observation, self.privileged = config.observation, True
+        self.ends_at_goal = False  # it has an action everywhere: collection roams on past the goal as before
 
     def reset(self, env) -> None:
         pass
@@ -133,6 +134,7 @@ class _ExpertTeacher:
 
         self.expert = GoalFieldExpert(task)
         self.observation, self.privileged = ObservationConfig(kind="ranges"), False
+        self.ends_at_goal = True  # the field is flat there: no action to learn, so an episode ends at the goal
 
     def reset(self, env) -> None:
         self.expert.reset(env)
@@ -183,7 +185,8 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
             use_teacher = rng.random() < beta
             stats["teacher_steps"] += int(use_teacher)
             obs, _, terminated, truncated, _ = env.step(label if use_teacher else mine)
-            if terminated or truncated or n >= frames:
+            at_goal = teacher.ends_at_goal and env.world.in_goal(env.robot.pose.x, env.robot.pose.y)
+            if terminated or truncated or at_goal or n >= frames:
                 stats["collisions"] += int(terminated)
                 break
         stats["episodes"] += 1
