@@ -69,6 +69,21 @@ def test_distill_end_to_end_writes_a_depth_student(tmp_path):
     assert result.exit_code == 2 and "teacher sees the ground-truth map" in result.output
 
 
+def test_distill_from_the_map_expert(tmp_path):
+    """teacher: expert labels with the map planner's field; its episodes end at the goal; no teacher file."""
+    cfg = tmp_path / "student.yaml"
+    cfg.write_text("teacher: expert\nworlds: [corridor]\nrounds: 1\nframes_per_round: 1500\nepochs: 1\n"
+                   "validation_episodes: 1\nvalidation_time_s: 2\nsim: fast\nnetwork: {fc1: 32, fc2: 32}\n")
+    result = runner.invoke(app, ["distill", str(cfg), "--run-dir", str(tmp_path / "run")])
+    assert result.exit_code == 0, result.output
+    row = next(csv.DictReader(open(tmp_path / "run" / "metrics.csv")))
+    # the expert drives round the corridor ring to its goal in a few hundred steps: 1,500 frames are several episodes,
+    # none of them a collision
+    assert int(row["episodes"]) >= 3 and int(row["collision_episodes"]) == 0
+    _, config, _ = load_policy(tmp_path / "run" / "student.pt")
+    assert config.observation.kind == "depth" and config.observation.history == 1
+
+
 def test_distill_refuses_a_depth_teacher_and_bad_files(tmp_path):
     depth = save_policy(tmp_path / "depth.pt", "depth")
     cfg = tmp_path / "s.yaml"

@@ -73,13 +73,39 @@ def test_every_policy_meets_identical_spawns():
     assert len(set(spawns[0])) == 4
 
 
-@pytest.mark.parametrize("kind", ["reactive", "map"])
+@pytest.mark.parametrize("kind", ["reactive", "map", "expert"])
 def test_baselines_solve_a_simple_world(tmp_path, kind):
     world = str(write_world(tmp_path / "ell.yaml", ELL, name="ell"))
     spec = ev.eval_spec(None, world, time_limit_s=120)
     results, timing = ev.evaluate(spec, ev.make_controller(kind, spec), episodes=5, seed=0)
     assert sum(r.outcome == "success" for r in results) >= 4, [r.outcome for r in results]
     assert timing["decision_ms_p50"] > 0
+
+
+def test_the_expert_leads_to_the_goal_from_poses_off_any_path(tmp_path):
+    """DAgger's expert must answer wherever the student drove: dropped at random free poses and headings of
+    the L (facing walls, in the far leg, beside the goal), it reaches the goal without a collision."""
+    from depthnav.sim.robot import Pose, RADIUS_M
+
+    world = str(write_world(tmp_path / "ell.yaml", ELL, name="ell"))
+    spec = ev.eval_spec(None, world, time_limit_s=60)
+    env, expert = spec.make(), ev.make_controller("expert", spec)
+    rng = np.random.default_rng(3)
+    placed = 0
+    while placed < 6:
+        env.reset(seed=placed)
+        x, y = rng.uniform(0.3, 5.2), rng.uniform(0.3, 4.3)
+        if not env.world.is_free(x, y, RADIUS_M + 0.15) or env.world.in_goal(x, y):
+            continue
+        env.robot.set_pose(Pose(x, y, rng.uniform(-np.pi, np.pi)))
+        expert.reset(env)
+        for _ in range(600):
+            _, _, terminated, _, _ = env.step(expert.act(None, env))
+            assert not terminated, (x, y)
+            if env.world.in_goal(env.robot.pose.x, env.robot.pose.y):
+                break
+        assert env.world.in_goal(env.robot.pose.x, env.robot.pose.y), (x, y)
+        placed += 1
 
 
 def test_eval_cli_writes_json_plot_and_video(tmp_path):

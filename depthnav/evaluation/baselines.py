@@ -110,26 +110,56 @@ def pursue(pose, target, task: TaskConfig) -> np.ndarray:
 class GoalFieldExpert:
     """The map planner as a DAgger expert: correct from any pose, not only along one planned path.
 
-    One cost-to-go field per world and obstacle layout (Dijkstra from the goal cells, with the map planner's
-    cost for passing near walls); each step descends it `lookahead_m` from the robot and pursues that point.
-    A student driving off the planner's path (which DAgger is for) still gets the planner's answer there.
+    A cost-to-go field (Dijkstra from the goal cells, with the map planner's cost for passing near walls);
+    each step descends it `lookahead_m` from the robot and pursues that point. A student driving off the
+    planner's path (which DAgger is for) still gets the planner's answer there.
+
+    The student sees no goal, so where both ways lead there (a loop) the expert should not choose by the goal:
+    with `behind_m` > 0 the floor behind the robot (a half disc of that radius) costs as much as the band along
+    the walls, replanned every `replan_steps` steps, so the expert goes on the way the robot faces and turns
+    back only where that way is shut (a dead end), a rule a policy that sees only ahead can follow.
     """
 
     name = "expert"
 
-    def __init__(self, task: TaskConfig, lookahead_m: float = 0.35, margin_m: float = 0.1):
-        self.task, self.lookahead, self.margin = task, lookahead_m, margin_m
+    def __init__(self, task: TaskConfig, lookahead_m: float = 0.35, margin_m: float = 0.1, behind_m: float = 0.0,
+                 replan_steps: int = 5):
+        self.task, self.lookahead, self.margin, self.behind = task, lookahead_m, margin_m, behind_m
+        self.replan_steps = replan_steps
+        self.base: np.ndarray | None = None
+        self.goal: list | None = None
         self.field: np.ndarray | None = None
         self.layout: tuple | None = None
+        self.steps = 0
 
     def reset(self, env) -> None:
         world: World = env.world
         layout = (world.spec.name, tuple(map(tuple, np.round(world.poses, 4))) if len(world.poses) else ())
         if layout != self.layout:
-            self.field, self.layout = cost_to_go(world, RADIUS_M + self.margin), layout
+            self.base, self.goal = cost_map(world, RADIUS_M + self.margin)
+            self.field, self.layout = None, layout
+        if self.field is None or self.behind > 0:
+            self.field = self._plan(env.robot.pose)
+        self.steps = 0
+
+    def _plan(self, pose) -> np.ndarray:
+        from skimage.graph import MCP_Geometric
+
+        cost = self.base
+        if self.behind > 0:
+            y, x = (np.indices(cost.shape) + 0.5) * MAP_RES_M
+            dx, dy = x - pose.x, y - pose.y
+            back = (dx * math.cos(pose.yaw) + dy * math.sin(pose.yaw) < -0.05) & (np.hypot(dx, dy) < self.behind)
+            cost = cost.copy()
+            cost[back] = np.maximum(cost[back], BAND_COST)
+        field, _ = MCP_Geometric(cost).find_costs(self.goal)
+        return field
 
     def act(self, obs: np.ndarray, env) -> np.ndarray:
         pose = env.robot.pose
+        self.steps += 1
+        if self.behind > 0 and self.steps % self.replan_steps == 0:
+            self.field = self._plan(pose)
         rows, cols = self.field.shape
         r, c = min(rows - 1, max(0, int(pose.y / MAP_RES_M))), min(cols - 1, max(0, int(pose.x / MAP_RES_M)))
         for _ in range(int(round(self.lookahead / MAP_RES_M))):
@@ -142,20 +172,20 @@ class GoalFieldExpert:
         return pursue(pose, ((c + 0.5) * MAP_RES_M, (r + 0.5) * MAP_RES_M), self.task)
 
 
-def cost_to_go(world: World, inflate_m: float) -> np.ndarray:
-    """Cost to the goal region from every 5 cm cell: the planner's near-wall cost on the grown map; inside the
-    grown band a high but finite cost (a robot that strayed there is led out); walls themselves impassable."""
-    from skimage.graph import MCP_Geometric
+BAND_COST = 200.0  # per cell inside the band along walls and obstacles: passable only to get out of it
 
+
+def cost_map(world: World, inflate_m: float) -> tuple[np.ndarray, list]:
+    """Per-cell cost of the 5 cm map and the goal cells to plan to: the planner's near-wall cost on the grown
+    map; inside the grown band a high but finite cost (a robot that is there is led out); walls impassable."""
     grown, walls = world.occupancy_map(inflate_m), world.occupancy_map(0.0)
     clearance = cv2.distanceTransform((1 - grown).astype(np.uint8), cv2.DIST_L2, 5) * MAP_RES_M
-    cost = np.where(grown > 0, 200.0, 1.0 + 2.0 / (1.0 + 10.0 * clearance))
+    cost = np.where(grown > 0, BAND_COST, 1.0 + 2.0 / (1.0 + 10.0 * clearance))
     cost[walls > 0] = np.inf
     goal = goal_cells(world) & (grown == 0)
     if not goal.any():
         raise ValueError(f"world {world.spec.name}: no reachable goal cell")
-    field, _ = MCP_Geometric(cost).find_costs(list(zip(*np.nonzero(goal))))
-    return field
+    return cost, list(zip(*np.nonzero(goal)))
 
 
 def goal_cells(world: World) -> np.ndarray:

@@ -39,6 +39,7 @@ from ..config.strictyaml import build, check, load_yaml, to_dict
 @dataclass(frozen=True)
 class DistillConfig:
     teacher: str  # a checkpoint trained with observation.kind: ranges, or `expert` (EXPERT below)
+    expert_behind_m: float = 0.0  # teacher expert: floor behind the spawn pose it avoids (GoalFieldExpert.behind_m)
     worlds: tuple[str, ...] = ("maze", "corridor", "procedural:train")  # each worker cycles these per episode
     rounds: int = 6
     frames_per_round: int = 40_000
@@ -69,6 +70,7 @@ class DistillConfig:
         for name in ("epochs", "batch_size", "workers", "threads", "episode_steps", "validation_episodes"):
             check(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
         check(self.lr > 0 and self.student_std > 0, "lr", "lr and student_std must be > 0")
+        check(self.expert_behind_m >= 0, "expert_behind_m", f"must be >= 0 m, got {self.expert_behind_m}")
 
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
@@ -129,10 +131,10 @@ class _ExpertTeacher:
     """The map expert: sees what no camera does (the map, the pose, the goal), so it labels every state the
     student reaches with the planner's way on, including the ones off the planner's own path."""
 
-    def __init__(self, task: TaskConfig):
+    def __init__(self, task: TaskConfig, behind_m: float):
         from ..evaluation.baselines import GoalFieldExpert
 
-        self.expert = GoalFieldExpert(task)
+        self.expert = GoalFieldExpert(task, behind_m=behind_m)
         self.observation, self.privileged = ObservationConfig(kind="ranges"), False
         self.ends_at_goal = True  # the field is flat there: no action to learn, so an episode ends at the goal
 
@@ -144,7 +146,7 @@ class _ExpertTeacher:
 
 
 def _teacher(config: DistillConfig, payload: dict | None):
-    return _ExpertTeacher(config.task) if payload is None else _PolicyTeacher(payload, config.teacher)
+    return _ExpertTeacher(config.task, config.expert_behind_m) if payload is None else _PolicyTeacher(payload, config.teacher)
 
 
 def _load_teacher(config: DistillConfig) -> dict | None:
