@@ -133,9 +133,10 @@ def distill(
     config_path: Annotated[Path, typer.Argument(help="distillation YAML (e.g. curricula/student.yaml)")],
     run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="output directory (default runs/<file>-seed<N>)")] = None,
     force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
-    teacher: Annotated[Optional[Path], typer.Option(help="teacher checkpoint (overrides the file's)")] = None,
+    teacher: Annotated[Optional[Path], typer.Option(help="teacher checkpoint, or 'expert' (overrides the file's)")] = None,
 ) -> None:
-    """DAgger: distil a ranges teacher into the paper's depth CNN; student.pt is the best round on validation."""
+    """DAgger: distil a ranges teacher (or the map expert) into the paper's depth CNN; student.pt is the best
+    round on validation."""
     from dataclasses import replace
 
     from .rl.distill import distill as run, load_distill_config

@@ -95,7 +95,7 @@ def test_the_expert_leads_to_the_goal_from_poses_off_any_path(tmp_path):
     while placed < 6:
         env.reset(seed=placed)
         x, y = rng.uniform(0.3, 5.2), rng.uniform(0.3, 4.3)
-        if not env.world.is_free(x, y, RADIUS_M + 0.15) or env.world.in_goal(x, y):
+        if not env.world.is_free(x, y, RADIUS_M + 0.3) or env.world.in_goal(x, y):  # the depth rule: 0.2 m
             continue
         env.robot.set_pose(Pose(x, y, rng.uniform(-np.pi, np.pi)))
         expert.reset(env)
@@ -106,6 +106,36 @@ def test_the_expert_leads_to_the_goal_from_poses_off_any_path(tmp_path):
                 break
         assert env.world.in_goal(env.robot.pose.x, env.robot.pose.y), (x, y)
         placed += 1
+
+
+RING = "\n".join(["#" * 14] + ["#" + "G" * 12 + "#"] * 2 + ["#" + "." * 12 + "#"] + ["#...######...#"] * 3
+                 + ["#" + "." * 12 + "#", "#.....SS.....#", "#" + "." * 12 + "#", "#" * 14])
+
+
+@pytest.mark.parametrize("yaw, side", [(0.0, "east"), (np.pi, "west")])
+def test_the_expert_with_behind_m_goes_on_the_way_the_robot_faces(tmp_path, yaw, side):
+    """A ring round an island, the goal across it, the robot below the island's middle: both ways are as
+    long, and with behind_m the expert takes the one the robot faces, to the goal."""
+    from depthnav.evaluation.baselines import GoalFieldExpert
+    from depthnav.sim.robot import Pose
+
+    world = str(write_world(tmp_path / "ring.yaml", RING, name="ring"))
+    spec = ev.eval_spec(None, world, time_limit_s=60)
+    env = spec.make()
+    env.reset(seed=0)
+    env.robot.set_pose(Pose(1.75, 0.625, yaw))
+    expert = GoalFieldExpert(spec.task, behind_m=1.0)
+    expert.reset(env)
+    beside = []  # x where the robot passes the island (y 1.0-1.75 m; the island spans x 1.0-2.5 m)
+    for _ in range(600):
+        _, _, terminated, _, _ = env.step(expert.act(None, env))
+        assert not terminated
+        if 1.1 < env.robot.pose.y < 1.65:
+            beside.append(env.robot.pose.x)
+        if env.world.in_goal(env.robot.pose.x, env.robot.pose.y):
+            break
+    assert env.world.in_goal(env.robot.pose.x, env.robot.pose.y)
+    assert beside and (min(beside) > 2.5 if side == "east" else max(beside) < 1.0)
 
 
 def test_eval_cli_writes_json_plot_and_video(tmp_path):

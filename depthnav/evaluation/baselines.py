@@ -165,10 +165,9 @@ class GoalFieldExpert:
         for _ in range(int(round(self.lookahead / MAP_RES_M))):
             window = self.field[max(0, r - 1) : r + 2, max(0, c - 1) : c + 2]
             dr, dc = np.unravel_index(int(np.argmin(window)), window.shape)
-            nr, nc = max(0, r - 1) + dr, max(0, c - 1) + dc
-            if (nr, nc) == (r, c):  # at the goal (or a local minimum): nothing lower nearby
+            if window[dr, dc] >= self.field[r, c]:  # in the goal region (all 0 there): nothing lower nearby
                 break
-            r, c = nr, nc
+            r, c = max(0, r - 1) + dr, max(0, c - 1) + dc
         return pursue(pose, ((c + 0.5) * MAP_RES_M, (r + 0.5) * MAP_RES_M), self.task)
 
 
