@@ -97,11 +97,16 @@ class MapPlanner:
         return pursue(pose, target, self.task)
 
 
-def pursue(pose, target, task: TaskConfig) -> np.ndarray:
-    """Pure pursuit toward a target point: turn in place when it is more than 0.5 rad off, else drive and steer."""
+def pursue(pose, target, task: TaskConfig, smooth: bool = False) -> np.ndarray:
+    """Pure pursuit toward a target point: turn in place when it is more than 0.5 rad off, else drive and steer.
+    `smooth`: no switch; the speed falls with the cube of the cosine of the error (0.67 at 0.5 rad, 0 at 90 deg),
+    a label a regression can follow (the switch made the speed label jump between 0 and full at sharp corners).
+    """
     err = math.atan2(target[1] - pose.y, target[0] - pose.x) - pose.yaw
     err = math.atan2(math.sin(err), math.cos(err))
     w = float(np.clip(2.0 * err, -task.w_max, task.w_max))
+    if smooth:
+        return np.array([task.v_max * max(0.0, math.cos(err)) ** 3, w], np.float32)
     if abs(err) > 0.5:
         return np.array([0.0, w], np.float32)
     return np.array([task.v_max * math.cos(err), w], np.float32)
@@ -168,7 +173,7 @@ class GoalFieldExpert:
             if window[dr, dc] >= self.field[r, c]:  # in the goal region (all 0 there): nothing lower nearby
                 break
             r, c = max(0, r - 1) + dr, max(0, c - 1) + dc
-        return pursue(pose, ((c + 0.5) * MAP_RES_M, (r + 0.5) * MAP_RES_M), self.task)
+        return pursue(pose, ((c + 0.5) * MAP_RES_M, (r + 0.5) * MAP_RES_M), self.task, smooth=True)
 
 
 BAND_COST = 200.0  # per cell inside the band along walls and obstacles: passable only to get out of it
