@@ -7,6 +7,8 @@
 - MapPlanner: knows the world's ground-truth map and the robot's pose (the paper's map-based ROS
   navigation stand-in): A* on the 5 cm occupancy grid grown by the robot's radius, with a cost for
   passing near walls, then pure pursuit along the path.
+- GoalFieldExpert: the same map and cost as a cost-to-go field, so it answers from any pose (DAgger's
+  expert, `teacher: expert`); not a baseline for the table.
 """
 
 from __future__ import annotations
@@ -183,13 +185,18 @@ def cost_map(world: World, inflate_m: float) -> tuple[np.ndarray, list]:
     """Per-cell cost of the 5 cm map and the goal cells to plan to: the planner's near-wall cost on the grown
     map; inside the grown band a high but finite cost (a robot that is there is led out); walls impassable."""
     grown, walls = world.occupancy_map(inflate_m), world.occupancy_map(0.0)
-    clearance = cv2.distanceTransform((1 - grown).astype(np.uint8), cv2.DIST_L2, 5) * MAP_RES_M
-    cost = np.where(grown > 0, BAND_COST, 1.0 + 2.0 / (1.0 + 10.0 * clearance))
+    cost = np.where(grown > 0, BAND_COST, near_wall_cost(grown))
     cost[walls > 0] = np.inf
     goal = goal_cells(world) & (grown == 0)
     if not goal.any():
         raise ValueError(f"world {world.spec.name}: no reachable goal cell")
     return cost, list(zip(*np.nonzero(goal)))
+
+
+def near_wall_cost(occ: np.ndarray) -> np.ndarray:
+    """The planner's per-cell cost on a grown map: 1 in the open, up to 3 next to the grown band."""
+    clearance = cv2.distanceTransform((1 - occ).astype(np.uint8), cv2.DIST_L2, 5) * MAP_RES_M
+    return 1.0 + 2.0 / (1.0 + 10.0 * clearance)
 
 
 def goal_cells(world: World) -> np.ndarray:
@@ -208,9 +215,7 @@ def goal_cells(world: World) -> np.ndarray:
 def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarray | None:
     """A* from start to the nearest goal cell on the grown map; a cost keeps the path off the walls."""
     occ = world.occupancy_map(inflate_m)
-    free = (1 - occ).astype(np.uint8)
-    clearance = cv2.distanceTransform(free, cv2.DIST_L2, 5) * MAP_RES_M
-    cost = 1.0 + 2.0 / (1.0 + 10.0 * clearance)
+    cost = near_wall_cost(occ)
     rows, cols = occ.shape
     goal = goal_cells(world)
     goal &= occ == 0

@@ -39,7 +39,7 @@ from ..config.strictyaml import build, check, load_yaml, to_dict
 @dataclass(frozen=True)
 class DistillConfig:
     teacher: str  # a checkpoint trained with observation.kind: ranges, or `expert` (EXPERT below)
-    expert_behind_m: float = 0.0  # teacher expert: floor behind the spawn pose it avoids (GoalFieldExpert.behind_m)
+    expert_behind_m: float = 0.0  # teacher expert: the floor behind the robot it avoids (GoalFieldExpert.behind_m)
     worlds: tuple[str, ...] = ("maze", "corridor", "procedural:train")  # each worker cycles these per episode
     rounds: int = 6
     frames_per_round: int = 40_000
