@@ -78,3 +78,26 @@ def test_config_round_trips_through_to_dict(tmp_path):
 
     cfg = load_run_config(write(tmp_path, GOOD))
     assert build(RunConfig, to_dict(cfg), "x") == cfg
+
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "curricula").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_curriculum_and_distillation_file_loads(path):
+    """A file in curricula/ is a training curriculum or (with a teacher key) a distillation file; both strict."""
+    import yaml
+
+    from depthnav.rl.distill import load_distill_config
+
+    if "teacher" in yaml.safe_load(path.read_text()):
+        load_distill_config(path)
+    else:
+        load_run_config(path)
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "sweeps").glob("*.yaml")), ids=lambda p: p.name)
+def test_every_shipped_sweep_file_loads(path):
+    from depthnav.evaluation.sweep import load_sweep
+
+    load_sweep(path)
