@@ -18,13 +18,13 @@ $(STAMP): pyproject.toml
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
-# The navigating policy: the privileged ranges teacher with the progress term (PPO, ~40-50 min here), then the
-# depth student (DAgger on the fast backend, ~30 min). The teacher run resumes if interrupted; the teacher's
-# best.pt is distilled (chosen over its final weights on the validation split).
+# The navigating policy: the privileged ranges teacher (PPO with the progress term, policy LR 1e-4, kept on the
+# validation split; ~40 min here), then the depth student (DAgger on the fast backend, ~22 min). The teacher run
+# resumes if interrupted; its best_validation.pt is distilled.
 train: $(STAMP)
 	test -f runs/teacher/summary.json && grep -q '"finished": true' runs/teacher/summary.json || \
-		{ test -d runs/teacher && $(BIN)/depthnav resume runs/teacher || $(BIN)/depthnav train curricula/teacher-progress.yaml --run-dir runs/teacher; }
-	$(BIN)/depthnav distill curricula/student-progress.yaml --run-dir runs/student --teacher runs/teacher/checkpoints/best.pt --force
+		{ test -d runs/teacher && $(BIN)/depthnav resume runs/teacher || $(BIN)/depthnav train curricula/teacher-lr.yaml --run-dir runs/teacher; }
+	$(BIN)/depthnav distill curricula/student-progress.yaml --run-dir runs/student --teacher runs/teacher/checkpoints/best_validation.pt --force
 
 # The paper's method as the paper states it (pure PPO from depth, Table 1 values): hours on 2 cores.
 train-paper: $(STAMP)

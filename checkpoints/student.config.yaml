@@ -1,4 +1,5 @@
-teacher: checkpoints/teacher-progress.pt
+teacher: checkpoints/teacher-lr.pt
+expert_behind_m: 0.0
 worlds:
 - maze
 - corridor
