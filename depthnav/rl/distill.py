@@ -117,6 +117,8 @@ class _PolicyTeacher:
 
     def __init__(self, payload: dict, path: str):
         self.policy, config = ckpt.policy_from(payload, Path(path))
+        if config.observation.kind != "ranges":
+            raise CheckpointError(f"{path}: not a ranges teacher (observation.kind is {config.observation.kind})")
         self.observation, self.privileged = config.observation, True
         self.ends_at_goal = False  # it has an action everywhere: collection roams on past the goal as before
 
@@ -135,7 +137,7 @@ class _ExpertTeacher:
         from ..evaluation.baselines import GoalFieldExpert
 
         self.expert = GoalFieldExpert(task, behind_m=behind_m)
-        self.observation, self.privileged = ObservationConfig(kind="ranges"), False
+        self.observation, self.privileged = ObservationConfig(), False  # single frames for the student
         self.ends_at_goal = True  # the field is flat there: no action to learn, so an episode ends at the goal
 
     def reset(self, env) -> None:
@@ -150,14 +152,8 @@ def _teacher(config: DistillConfig, payload: dict | None):
 
 
 def _load_teacher(config: DistillConfig) -> dict | None:
-    """The teacher's checkpoint payload (None for the map expert), checked to be a ranges policy."""
-    if config.teacher == EXPERT:
-        return None
-    payload = ckpt.load(Path(config.teacher))
-    _, tconfig = ckpt.policy_from(payload, Path(config.teacher))
-    if tconfig.observation.kind != "ranges":
-        raise CheckpointError(f"{config.teacher}: not a ranges teacher (observation.kind is {tconfig.observation.kind})")
-    return payload
+    """The teacher's checkpoint payload (None for the map expert)."""
+    return None if config.teacher == EXPERT else ckpt.load(Path(config.teacher))
 
 
 # -- collection (worker processes) ----------------------------------------------------------------------
