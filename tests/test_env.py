@@ -206,3 +206,22 @@ def test_progress_reward_pays_for_the_shortest_path_and_ends_at_the_goal(tmp_pat
     assert total == pytest.approx(-10 * 0.2, abs=1.5)  # 0.2 m further, on a 0.1 m grid
     env.close()
     turned.close()
+
+
+def test_clearance_penalty_grows_as_the_robot_nears_a_wall(tmp_path):
+    from depthnav.config.schema import TaskConfig
+    from depthnav.sim.robot import RADIUS_M
+
+    task = TaskConfig(clearance_penalty=1.0, clearance_m=0.5)
+    env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=task)
+    terms = {}
+    for y in (1.0, 0.55, 0.45):  # the room's floor spans y 0.25-1.75: 0.75, 0.3 and 0.2 m from the south wall
+        env.reset(seed=0, options={"pose": (1.5, y, 0.0)})
+        terms[y] = env.step(np.array([0.0, 0.0], np.float32))[4]["reward_terms"]["clearance"]
+    assert terms[1.0] == 0.0
+    for y in (0.55, 0.45):
+        gap = (y - 0.25) - RADIUS_M
+        assert terms[y] == pytest.approx(-(1 - gap / 0.5), abs=0.12)  # within a 5 cm pixel of the map
+    assert terms[0.45] < terms[0.55] <= 0.0
+    assert "clearance" not in DepthNavEnv(str(write_world(tmp_path / "room.yaml"))).reset(seed=0)[1]["reward_terms"]
+    env.close()

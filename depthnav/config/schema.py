@@ -136,8 +136,15 @@ class TaskConfig:
     # shortest path to the goal region, and a training episode ends (truncated, bootstrapped) at the goal.
     # The policy never sees the goal; this only breaks the roaming reward's indifference to turning back.
     progress_reward: float = 0.0
+    # A privileged shaping term for a teacher (0 = off): per step, -clearance_penalty x (1 - gap / clearance_m)
+    # while the robot's circumscribed circle is within clearance_m of a wall or obstacle on the map (any
+    # direction, seen or not), so keeping away is learned before the -100 of a collision.
+    clearance_penalty: float = 0.0
+    clearance_m: float = 0.25
 
     def __post_init__(self) -> None:
+        check(self.clearance_penalty >= 0, "clearance_penalty", f"must be >= 0, got {self.clearance_penalty}")
+        check(self.clearance_m > 0, "clearance_m", f"must be > 0, got {self.clearance_m}")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")
         check(self.collision_penalty <= 0, "collision_penalty", f"must be <= 0, got {self.collision_penalty}")

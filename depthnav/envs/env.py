@@ -15,7 +15,8 @@ teacher's observation of the current state, for distillation.
 
 ``world: procedural:<split>`` draws generated worlds (worldgen.py); training may randomize the sensor per
 episode (camera.randomize) and delay commands by a step (task.action_latency_steps); task.progress_reward
-adds a privileged shortest-path progress term for a teacher.
+adds a privileged shortest-path progress term for a teacher, task.clearance_penalty a privileged term for
+coming near anything on the map.
 
 ``observation.history`` stacks the last observations (runtime/history.py; with ``privileged=True`` the
 teacher's stack is kept beside a depth env's own, for distillation). ``sim="fast"`` swaps PyBullet's
@@ -39,7 +40,7 @@ from ..sim.fastsim import FastCamera, FastRobot, nearest_class
 from ..runtime.history import History
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
-from ..sim.worlds import WALL, World, WorldSpec, load_world_spec
+from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
 from ..sim.worldgen import GeneratorConfig, generate, split_of
 
 SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
@@ -178,6 +179,8 @@ class DepthNavEnv(gym.Env):
         if self.task.progress_reward > 0:
             self._goal_distance = self.world.goal_distance(RADIUS_M)
             self._to_goal = self._distance_to_goal(math.inf)
+        if self.task.clearance_penalty > 0:
+            self._clearance = clearance_map(self.world.occupancy)
         single, _ = self._observe()
         return self._stack(single, fresh=True), self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
@@ -212,6 +215,8 @@ class DepthNavEnv(gym.Env):
             progress = before_m - self._to_goal if math.isfinite(before_m) and math.isfinite(self._to_goal) else 0.0
             terms["progress"] = self.task.progress_reward * progress
             truncated = truncated or (not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y))
+        if self.task.clearance_penalty > 0 and not collision:
+            terms["clearance"] = -self.task.clearance_penalty * max(0.0, 1.0 - self._gap_m() / self.task.clearance_m)
         return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
 
     # -- internals ------------------------------------------------------------------------------------
@@ -273,6 +278,12 @@ class DepthNavEnv(gym.Env):
         d = float(grid[r, c]) if inside else math.inf
         return d if math.isfinite(d) else fallback
 
+    def _gap_m(self) -> float:
+        """Metres from the robot's circumscribed circle to the nearest wall or obstacle on the map."""
+        r, c = int(self.robot.pose.y / MAP_RES_M), int(self.robot.pose.x / MAP_RES_M)
+        rows, cols = self._clearance.shape
+        return float(self._clearance[min(max(r, 0), rows - 1), min(max(c, 0), cols - 1)]) - RADIUS_M
+
     def _nearest_class(self) -> str:
         if self.sim == "fast":
             return nearest_class(self.world, self.robot.pose)
@@ -314,6 +325,8 @@ class DepthNavEnv(gym.Env):
         if self.task.progress_reward > 0:
             self._goal_distance = self.world.goal_distance(RADIUS_M)
             self._to_goal = state["to_goal"]
+        if self.task.clearance_penalty > 0:
+            self._clearance = clearance_map(self.world.occupancy)
         if "camera" in state and state["camera"] != self._camera_sample():
             self._randomize_camera(state["camera"])
         if state.get("history"):

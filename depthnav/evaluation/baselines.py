@@ -16,12 +16,11 @@ from __future__ import annotations
 import heapq
 import math
 
-import cv2
 import numpy as np
 
 from ..config.schema import CameraConfig, PreprocessConfig, TaskConfig
 from ..sim.robot import RADIUS_M
-from ..sim.worlds import MAP_RES_M, World
+from ..sim.worlds import MAP_RES_M, World, clearance_map
 
 
 class ReactiveController:
@@ -195,8 +194,7 @@ def cost_map(world: World, inflate_m: float) -> tuple[np.ndarray, list]:
 
 def near_wall_cost(occ: np.ndarray) -> np.ndarray:
     """The planner's per-cell cost on a grown map: 1 in the open, up to 3 next to the grown band."""
-    clearance = cv2.distanceTransform((1 - occ).astype(np.uint8), cv2.DIST_L2, 5) * MAP_RES_M
-    return 1.0 + 2.0 / (1.0 + 10.0 * clearance)
+    return 1.0 + 2.0 / (1.0 + 10.0 * clearance_map(occ))
 
 
 def goal_cells(world: World, shape: tuple[int, int]) -> np.ndarray:

@@ -168,6 +168,11 @@ def occupancy_grid(walls: np.ndarray, obstacles: tuple[ObstacleSpec, ...], poses
     return grid
 
 
+def clearance_map(occ: np.ndarray) -> np.ndarray:
+    """Metres from each pixel of an occupancy map to its nearest occupied pixel (0 on occupied ones)."""
+    return cv2.distanceTransform((1 - occ).astype(np.uint8), cv2.DIST_L2, 5) * MAP_RES_M
+
+
 class World:
     """A world built into one PyBullet client: wall and obstacle bodies, classes, surfaces, 2-D map."""
 
