@@ -103,11 +103,36 @@ def test_generated_worlds_vary_widths_obstacles_and_surfaces():
     assert 0.6 * cfg.obstacles_per_10m2 <= per_10m2 <= 1.5 * cfg.obstacles_per_10m2  # halls get 1.5x
 
 
+def test_route_jogs_step_a_leg_sideways_and_leave_other_worlds_alone():
+    """A jog draws from its own stream: with jog_prob 0 or 1 every world but a jogged route is the same."""
+    from depthnav.sim.worldgen import _jogs
+
+    pts = [(0.0, 0.0), (6.0, 0.0), (6.0, 5.0)]
+    jogged = _jogs(pts, 1.0, np.random.default_rng(0))
+    assert len(jogged) == 5 and jogged[0] == pts[0]
+    (ax, ay), (bx, by) = jogged[1], jogged[2]
+    assert ax == bx and ay == 0.0  # the first leg (along x) steps sideways in y ...
+    assert 0.6 <= math.dist(jogged[1], jogged[2]) <= 1.6  # ... 0.6-1.6 m long
+    assert all(x0 == x1 or y0 == y1 for (x0, y0), (x1, y1) in zip(jogged, jogged[1:]))  # every leg on the grid axes
+    assert _jogs(pts, 0.0, np.random.default_rng(0)) == pts
+    plain, always = GeneratorConfig(jog_prob=0.0), GeneratorConfig(jog_prob=1.0)
+    changed = {"route": 0}
+    for index in range(40):
+        a, b = generate(plain, "validation", index), generate(always, "validation", index)
+        family = a.description.split(";")[0]
+        if family != "route":
+            assert a == b, index
+        else:
+            changed["route"] += a.grid != b.grid
+    assert changed["route"] >= 5
+
+
 @pytest.mark.parametrize("data, key", [
     ({"families": ["loop", "spiral"]}, "families"),
     ({"width_m": [2.0, 1.0]}, "width_m"),
     ({"obstacles_per_10m2": -1}, "obstacles_per_10m2"),
     ({"every_episodes": 0}, "every_episodes"),
+    ({"jog_prob": 1.5}, "jog_prob"),
     ({"densty": 1}, "densty"),
 ])
 def test_bad_generator_config_names_the_key(data, key):

@@ -262,6 +262,7 @@ class GeneratorConfig:
     width_m: tuple[float, float] = (0.8, 2.4)
     narrow_prob: float = 0.3
     narrow_width_m: tuple[float, float] = (0.6, 0.8)
+    jog_prob: float = 0.3  # route legs of >= 3.5 m: the chance of a jog (an S-bend) halfway along
     size_m: tuple[float, float] = (6.0, 13.0)  # extent of the layout, each side
     obstacles_per_10m2: float = 1.2
     dark_wall_rate: float = 0.08  # share of wall face cells in dark runs
@@ -279,7 +280,7 @@ class GeneratorConfig:
             check(lo_min <= lo <= hi <= hi_max, name, f"must be [lo, hi] with {lo_min} <= lo <= hi <= {hi_max}, got {[lo, hi]}")
         check(self.width_m[0] >= self.narrow_width_m[0], "width_m", "must start at or above narrow_width_m")
         check(0 <= self.obstacles_per_10m2 <= 6, "obstacles_per_10m2", f"must be in [0, 6], got {self.obstacles_per_10m2}")
-        for name in ("narrow_prob", "dark_wall_rate", "reflective_wall_rate", "dark_obstacle_rate",
+        for name in ("narrow_prob", "jog_prob", "dark_wall_rate", "reflective_wall_rate", "dark_obstacle_rate",
                      "reflective_obstacle_rate"):
             check(0 <= getattr(self, name) <= 1, name, f"must be in [0, 1], got {getattr(self, name)}")
         check(self.dark_obstacle_rate + self.reflective_obstacle_rate <= 1, "dark_obstacle_rate",

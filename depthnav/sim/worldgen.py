@@ -3,7 +3,8 @@
 Families (``GeneratorConfig.families``):
 - ``loop``: a ring corridor round a rectangular or L-shaped island (so it turns both ways), legs of
   different widths; spawns on the south leg, the goal across the north leg: both ways round lead there.
-- ``route``: one corridor from the spawn to the goal with left and right turns, wall lengths varied.
+- ``route``: one corridor from the spawn to the goal with left and right turns, wall lengths varied, and
+  with ``jog_prob`` per long leg a jog (an S-bend: the leg steps 0.6-1.6 m sideways halfway along).
 - ``rooms``: a route that passes through two or three rooms (2.4-4 m squares).
 - ``hall``: one open hall with scattered obstacles; spawns along the west wall, the goal along the east.
 The policy has no goal input, so every layout is one without side branches: a policy that keeps
@@ -61,8 +62,11 @@ def check_world(world: str) -> None:
         resolve_world(world)
 
 
-def world_rng(split: str, index: int) -> np.random.Generator:
-    return np.random.default_rng(np.random.SeedSequence([SPLITS[split], int(index)]))
+def world_rng(split: str, index: int, stream: int = 0) -> np.random.Generator:
+    """World `index`'s random stream; a later generator feature draws from its own `stream`, so the
+    worlds that do not use it stay the same."""
+    key = [SPLITS[split], int(index)] + ([stream] if stream else [])
+    return np.random.default_rng(np.random.SeedSequence(key))
 
 
 # -- layout ----------------------------------------------------------------------------------------------
@@ -181,6 +185,32 @@ def _crosses(pts: list[tuple[float, float]], new: tuple[float, float], gap: floa
     return False
 
 
+def _jogs(pts: list[tuple[float, float]], prob: float, rng: np.random.Generator) -> list[tuple[float, float]]:
+    """With `prob` per leg of >= 3.5 m, step the leg sideways halfway along (the rest of the route moves with
+    it); a jog that brings two legs within 3 m of each other is left out, unless both are among the jog's
+    three legs and their neighbours (there a wide corridor may merge round the bend: no side branch)."""
+    out = list(pts)
+    i = 0
+    while i < len(out) - 1:
+        (x0, y0), (x1, y1) = out[i], out[i + 1]
+        length = math.dist(out[i], out[i + 1])
+        if length >= 3.5 and rng.random() < prob:
+            ux, uy = (x1 - x0) / length, (y1 - y0) / length
+            side = rng.uniform(0.6, 1.6) * (1 if rng.random() < 0.5 else -1)
+            f = rng.uniform(0.4, 0.6) * length
+            a = (x0 + ux * f, y0 + uy * f)
+            b = (a[0] - uy * side, a[1] + ux * side)
+            trial = out[: i + 1] + [a, b] + [(x - uy * side, y + ux * side) for x, y in out[i + 1 :]]
+            legs = list(zip(trial[:-1], trial[1:]))
+            near = range(i - 1, i + 4)
+            if all(_rect_gap(legs[j], legs[k]) >= 3.0 for j in range(len(legs)) for k in range(j + 2, len(legs))
+                   if not (j in near and k in near)):
+                out = trial
+                i += 2
+        i += 1
+    return out
+
+
 def _rect_gap(s: tuple, t: tuple) -> float:
     """Distance between two axis-aligned segments (as boxes)."""
     (ax0, ax1), (ay0, ay1) = sorted((s[0][0], s[1][0])), sorted((s[0][1], s[1][1]))
@@ -190,8 +220,11 @@ def _rect_gap(s: tuple, t: tuple) -> float:
     return math.hypot(dx, dy)
 
 
-def _route(cfg: GeneratorConfig, rng: np.random.Generator, rooms: bool = False) -> _Canvas:
+def _route(cfg: GeneratorConfig, rng: np.random.Generator, rooms: bool = False,
+           jog_rng: np.random.Generator | None = None) -> _Canvas:
     pts = _route_points(cfg, rng, int(rng.integers(2, 6)))
+    if jog_rng is not None:
+        pts = _jogs(pts, cfg.jog_prob, jog_rng)
     widths = [_width(cfg, rng) for _ in pts[1:]]
     room_sides = {}
     if rooms:
@@ -306,7 +339,7 @@ def generate(cfg: GeneratorConfig, split: str, index: int) -> WorldSpec:
     """World `index` of a split: the same spec for the same (config, split, index), on every machine."""
     rng = world_rng(split, index)
     family = str(rng.choice(cfg.families))
-    canvas = {"loop": _loop, "route": _route, "hall": _hall,
+    canvas = {"loop": _loop, "route": lambda c, g: _route(c, g, jog_rng=world_rng(split, index, stream=1)), "hall": _hall,
               "rooms": lambda c, g: _route(c, g, rooms=True)}[family](cfg, rng)
     chars = _surfaces(canvas, cfg, rng)
     rows = ["".join(row) for row in chars[::-1]]  # row 0 is the north edge
