@@ -110,7 +110,7 @@ def test_route_jogs_step_a_leg_sideways_and_leave_other_worlds_alone():
     pts = [(0.0, 0.0), (6.0, 0.0), (6.0, 5.0)]
     jogged = _jogs(pts, 1.0, np.random.default_rng(0))
     assert len(jogged) == 5 and jogged[0] == pts[0]
-    (ax, ay), (bx, by) = jogged[1], jogged[2]
+    (ax, ay), (bx, _) = jogged[1], jogged[2]
     assert ax == bx and ay == 0.0  # the first leg (along x) steps sideways in y ...
     assert 0.6 <= math.dist(jogged[1], jogged[2]) <= 1.6  # ... 0.6-1.6 m long
     assert all(x0 == x1 or y0 == y1 for (x0, y0), (x1, y1) in zip(jogged, jogged[1:]))  # every leg on the grid axes
