@@ -79,6 +79,12 @@ def test_straight_drive_distance_and_reward(tmp_path):
     assert info["pose"][0] - 0.5 == pytest.approx(2.2, rel=0.02)
     assert reward == pytest.approx(0.22 / 0.1)
     assert info["reward_terms"] == {"motion": pytest.approx(2.2), "collision": 0.0}
+    from depthnav.config.schema import TaskConfig
+
+    scaled = DepthNavEnv(str(write_world(tmp_path / "hall.yaml", grid, name="hall")), task=TaskConfig(motion_reward=0.5))
+    scaled.reset(seed=0, options={"pose": (0.5, 0.75, 0.0)})
+    assert scaled.step(np.array([0.22, 0.2], np.float32))[4]["reward_terms"]["motion"] == pytest.approx(0.5 * 0.22 / 0.3)
+    scaled.close()
 
 
 def test_collision_terminates_with_penalty_and_class(tmp_path):

@@ -124,6 +124,7 @@ class TaskConfig:
     """Reward, collision and episode limits."""
 
     collision_penalty: float = -100.0
+    motion_reward: float = 1.0  # scale of the paper's v / (|w| + 0.1) term (a teacher may drop it: 0)
     max_episode_steps: int = 15_000
     control_hz: float = 10.0
     v_max: float = V_MAX
@@ -143,6 +144,7 @@ class TaskConfig:
     clearance_m: float = 0.25
 
     def __post_init__(self) -> None:
+        check(self.motion_reward >= 0, "motion_reward", f"must be >= 0, got {self.motion_reward}")
         check(self.clearance_penalty >= 0, "clearance_penalty", f"must be >= 0, got {self.clearance_penalty}")
         check(self.clearance_m > 0, "clearance_m", f"must be > 0, got {self.clearance_m}")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")

@@ -1,7 +1,7 @@
 """The Gymnasium environment: world + robot + D455 camera + pipeline + the paper's task.
 
 Reward (named terms in info["reward_terms"]): ``collision`` = -100 on a collision, else ``motion`` =
-v / (|w| + 0.1). Collision is either the paper's depth rule (more than 5% of the artefact-free
+v / (|w| + 0.1) (scaled by task.motion_reward, 1 = the paper). Collision is either the paper's depth rule (more than 5% of the artefact-free
 frame's pixels at grayscale <= 7, i.e. within ~0.2 m) or a PyBullet contact; info["collision"] says
 which fired ("depth" first when both). A collision terminates and does not bootstrap; reaching
 max_episode_steps truncates. The depth rule reads the clean frame, as the paper's Gazebo camera had
@@ -206,7 +206,7 @@ class DepthNavEnv(gym.Env):
             collision, hit_class = "depth", self._nearest_class()
         elif hit:
             collision, hit_class = "contact", self.world.body_class.get(hit[0], WALL)
-        terms = {"motion": 0.0 if collision else v / (abs(w) + 0.1),
+        terms = {"motion": 0.0 if collision else self.task.motion_reward * v / (abs(w) + 0.1),
                  "collision": self.task.collision_penalty if collision else 0.0}
         terminated = collision is not None
         truncated = not terminated and self.steps >= self.task.max_episode_steps
