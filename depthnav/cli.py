@@ -240,6 +240,9 @@ def _print_report(report: dict) -> None:
             ("spin rate", f"{report['spin_rate']:.1%}"),
             ("decision time p50 / p99", f"{report['decision_ms_p50']:.3f} / {report['decision_ms_p99']:.3f} ms"),
             ("checkpoint", str(report["checkpoint"]))]
+    if report.get("by_family"):
+        rows.insert(4, ("success by family", ", ".join(f"{f} {c['success']}/{sum(c.values())}"
+                                                         for f, c in report["by_family"].items())))
     for k, v in rows:
         table.add_row(k, v)
     console.print(table)

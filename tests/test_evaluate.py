@@ -170,3 +170,17 @@ def test_eval_set_overrides_the_sensor_pipeline_or_task(tmp_path):
     assert result.exit_code == 2 and "expected camera.*, preprocess.* or task.*" in result.output
     result = runner.invoke(app, ["eval", "--policy", "map", "--world", "maze", "--episodes", "1", "--set", "task.v_max=9"])
     assert result.exit_code == 2 and "task.v_max: must be in (0, 0.22]" in result.output
+
+
+def test_generated_worlds_report_outcomes_by_family():
+    from depthnav.config.schema import GeneratorConfig
+    from depthnav.sim.worldgen import generate
+
+    spec = ev.eval_spec(None, "procedural:validation", time_limit_s=1)
+    results, _ = ev.evaluate(spec, Constant(0.1, 0.0), episodes=6, seed=0)
+    assert [r.family for r in results] == [generate(GeneratorConfig(), "validation", s).description.split(";")[0]
+                                           for s in range(6)]
+    report = ev.summarize(results, {"policy": "constant"})
+    assert sum(sum(c.values()) for c in report["by_family"].values()) == 6
+    assert set(report["by_family"]) == {r.family for r in results}
+    assert ev.summarize(ev.evaluate(ev.eval_spec(None, "corridor", 1), Constant(0.1, 0.0), 1, 0)[0], {})["by_family"] == {}

@@ -67,6 +67,7 @@ class EpisodeResult:
     collision: str | None
     spawn: tuple[float, float, float]
     trajectory: list[tuple[float, float]] = field(repr=False, default_factory=list)
+    family: str | None = None  # a generated world's layout family (loop, route, rooms, hall); None if hand-written
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -117,8 +118,9 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
             break
         if truncated:
             break
+    family = env.world.spec.description.split(";")[0] if env.split else None
     return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
-                         spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory)
+                         spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family)
 
 
 def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, Any]:
@@ -146,6 +148,9 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         "mean_path_length_m": float(np.mean([r.path_length_m for r in results])),
         "mean_abs_angular_velocity": float(np.mean([r.mean_abs_w for r in results])),
         "spin_rate": float(np.mean([r.spun for r in results])),
+        # generated worlds: outcomes per layout family (where a policy fails)
+        "by_family": {f: {o: sum(r.outcome == o for r in results if r.family == f) for o in ("success", "collision", "timeout")}
+                      for f in sorted({r.family for r in results if r.family})},
     }
 
 
