@@ -1,9 +1,9 @@
 """The Gymnasium environment: world + robot + D455 camera + pipeline + the paper's task.
 
 Reward (named terms in info["reward_terms"]): ``collision`` = -100 on a collision, else ``motion`` =
-v / (|w| + 0.1) (scaled by task.motion_reward, 1 = the paper). Collision is either the paper's depth rule (more than 5% of the artefact-free
-frame's pixels at grayscale <= 7, i.e. within ~0.2 m) or a PyBullet contact; info["collision"] says
-which fired ("depth" first when both). A collision terminates and does not bootstrap; reaching
+v / (|w| + 0.1) (scaled by task.motion_reward, 1 = the paper). Collision is either the paper's depth
+rule (more than 5% of the artefact-free frame's pixels at grayscale <= 7, i.e. within ~0.2 m) or a
+PyBullet contact; info["collision"] says which fired ("depth" first when both). A collision terminates and does not bootstrap; reaching
 max_episode_steps truncates. The depth rule reads the clean frame, as the paper's Gazebo camera had
 no holes: a hole (0) would otherwise count as "touching" on every dark wall.
 
@@ -176,11 +176,9 @@ class DepthNavEnv(gym.Env):
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
         self.pending = np.zeros(2, np.float32)
+        self._reward_maps()
         if self.task.progress_reward > 0:
-            self._goal_distance = self.world.goal_distance(RADIUS_M)
             self._to_goal = self._distance_to_goal(math.inf)
-        if self.task.clearance_penalty > 0:
-            self._clearance = clearance_map(self.world.occupancy)
         single, _ = self._observe()
         return self._stack(single, fresh=True), self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
@@ -278,6 +276,13 @@ class DepthNavEnv(gym.Env):
         d = float(grid[r, c]) if inside else math.inf
         return d if math.isfinite(d) else fallback
 
+    def _reward_maps(self) -> None:
+        """The privileged terms' maps of this episode's obstacle layout (after it is placed or restored)."""
+        if self.task.progress_reward > 0:
+            self._goal_distance = self.world.goal_distance(RADIUS_M)
+        if self.task.clearance_penalty > 0:
+            self._clearance = clearance_map(self.world.occupancy)
+
     def _gap_m(self) -> float:
         """Metres from the robot's circumscribed circle to the nearest wall or obstacle on the map."""
         r, c = int(self.robot.pose.y / MAP_RES_M), int(self.robot.pose.x / MAP_RES_M)
@@ -322,11 +327,9 @@ class DepthNavEnv(gym.Env):
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
         self.pending = np.array(state.get("pending", [0.0, 0.0]), np.float32)
+        self._reward_maps()
         if self.task.progress_reward > 0:
-            self._goal_distance = self.world.goal_distance(RADIUS_M)
             self._to_goal = state["to_goal"]
-        if self.task.clearance_penalty > 0:
-            self._clearance = clearance_map(self.world.occupancy)
         if "camera" in state and state["camera"] != self._camera_sample():
             self._randomize_camera(state["camera"])
         if state.get("history"):
