@@ -166,6 +166,9 @@ class ObservationConfig:
     fov_deg: float = 87.0  # the camera's horizontal field: the teacher sees only what the camera sees
     max_range_m: float = 4.0
     last_action: bool = True  # ranges: append the previous (v, w), scaled to [0, 1] x [-1, 1]
+    # ranges: `distance` = range / max_range_m; `inverse_depth` = the depth rule's distance over each ray's
+    # optical-axis depth (capped at 1): the rule's threshold is 1 on every ray and most of the scale is near
+    range_encoding: Literal["distance", "inverse_depth"] = "distance"
     # temporal context (history.py): the observations of steps t, t-S, ..., t-(K-1)S stacked, newest first
     history: int = 1  # K
     history_stride: int = 1  # S, in control steps

@@ -236,10 +236,14 @@ class DepthNavEnv(gym.Env):
         return self._privileged_single()
 
     def _privileged_single(self, ranges: np.ndarray | None = None) -> np.ndarray:
-        """One step's teacher observation: ranges / max range, then the previous (v / v_max, w / w_max)."""
+        """One step's teacher observation: the encoded ranges, then the previous (v / v_max, w / w_max)."""
         if ranges is None:
             ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
-        obs = ranges / self.observation.max_range_m
+        if self.observation.range_encoding == "inverse_depth":
+            # an edge ray's range at the rule's threshold is 0.28 m, the centre's 0.2 m: one scale for all rays
+            obs = np.minimum(1.0, self._touch_depth_m / np.maximum(self.range_sensor.planar(ranges), 1e-3))
+        else:
+            obs = ranges / self.observation.max_range_m
         if self.observation.last_action:
             scaled = self.last_action / np.array([self.task.v_max, self.task.w_max], np.float32)
             obs = np.concatenate([obs, scaled])
