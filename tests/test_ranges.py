@@ -71,3 +71,33 @@ def test_depth_env_offers_the_teachers_observation():
     priv = env.privileged_obs()
     assert priv.shape == (35,) and env.observation_space.shape == (1, 27, 64)
     env.close()
+
+
+def test_inverse_depth_encoding_is_one_at_the_rule_on_every_ray(tmp_path):
+    """range_encoding: inverse_depth feeds 0.2 m / optical-axis depth, capped at 1: the rule's threshold reads
+    the same on the centre ray and at the edge of the view, where its range is 0.28 m."""
+    world = write_world(tmp_path / "room.yaml")
+    obs_cfg = ObservationConfig(kind="ranges", range_encoding="inverse_depth")
+    env = DepthNavEnv(str(world), observation=obs_cfg)
+    plain = DepthNavEnv(str(world), observation=ObservationConfig(kind="ranges"))
+    for e in (env, plain):
+        e.reset(seed=0, options={"pose": (2.0, 1.0, 0.0)})  # facing the east wall at x = 2.75 m
+    ranges = plain.privileged_obs()[:33] * plain.observation.max_range_m
+    encoded = env.privileged_obs()[:33]
+    expected = np.minimum(1.0, env.touch_depth_m / env.range_sensor.planar(ranges))
+    assert np.allclose(encoded, expected, atol=1e-6) and np.all((encoded > 0) & (encoded <= 1))
+    # the wall is a plane square to the view: every ray reads the same optical-axis depth, so the same input
+    assert np.ptp(encoded) < 0.02 and np.ptp(ranges) > 0.2
+    assert env.observation_space.contains(env.privileged_obs())
+    for e in (env, plain):
+        e.close()
+
+
+def test_unknown_range_encoding_is_one_line(tmp_path):
+    from depthnav.config.schema import load_run_config
+    from depthnav.errors import ConfigError
+
+    path = tmp_path / "c.yaml"
+    path.write_text("observation: {kind: ranges, range_encoding: log}\nstages: [{name: a, world: maze, max_steps: 10}]\n")
+    with pytest.raises(ConfigError, match="range_encoding"):
+        load_run_config(path)

@@ -102,7 +102,8 @@ class DepthNavEnv(gym.Env):
                                                np.array([self.task.v_max, self.task.w_max], np.float32))
         self.dt = 1.0 / self.task.control_hz
         rule_value = self.task.depth_rule_value * self.camera_config.gray_max_m / 255.0
-        self._touch_depth_m = rule_value + 0.5 * self.camera_config.gray_max_m / 255.0  # gray rounds to <= value
+        # the depth rule's distance (gray rounds to <= value); public: the inverse-depth encoding reads it too
+        self.touch_depth_m = rule_value + 0.5 * self.camera_config.gray_max_m / 255.0
         self.steps = 0
         self.distance = 0.0
         self.last_action = np.zeros(2, np.float32)
@@ -241,7 +242,7 @@ class DepthNavEnv(gym.Env):
             ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
         if self.observation.range_encoding == "inverse_depth":
             # an edge ray's range at the rule's threshold is 0.28 m, the centre's 0.2 m: one scale for all rays
-            obs = np.minimum(1.0, self._touch_depth_m / np.maximum(self.range_sensor.planar(ranges), 1e-3))
+            obs = np.minimum(1.0, self.touch_depth_m / np.maximum(self.range_sensor.planar(ranges), 1e-3))
         else:
             obs = ranges / self.observation.max_range_m
         if self.observation.last_action:
@@ -252,7 +253,7 @@ class DepthNavEnv(gym.Env):
     def _observe(self) -> tuple[np.ndarray, bool]:
         if self.observation.kind == "ranges":
             ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
-            near = np.count_nonzero(self.range_sensor.planar(ranges) <= self._touch_depth_m)
+            near = np.count_nonzero(self.range_sensor.planar(ranges) <= self.touch_depth_m)
             too_near = self.task.depth_rule and near > self.task.depth_rule_fraction * ranges.size
             return self._privileged_single(ranges), bool(too_near)
         clean, mask = self.camera.render(self.robot.pose)
@@ -261,7 +262,7 @@ class DepthNavEnv(gym.Env):
         obs = self.pipeline(depth, self.np_random, train=self.train)
         too_near = False
         if self.task.depth_rule:
-            too_near = np.count_nonzero(clean <= self._touch_depth_m) > self.task.depth_rule_fraction * clean.size
+            too_near = np.count_nonzero(clean <= self.touch_depth_m) > self.task.depth_rule_fraction * clean.size
         return obs, bool(too_near)
 
     def _stack(self, single: np.ndarray, fresh: bool) -> np.ndarray:
