@@ -11,9 +11,12 @@ from depthnav.cli import app
 runner = CliRunner()
 
 
-def test_bench_quick_writes_every_key(tmp_path):
+def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
     path = tmp_path / "bench.json"
-    result = runner.invoke(app, ["bench", "--device", "cpu", "--quick", "--sim", "--train", "--json", str(path)])
+    # the training figures on a tiny schedule: the paper's (4096 steps, 10 epochs of two CNNs) on both backends
+    # made this one test most of the suite's wall time
+    result = runner.invoke(app, ["bench", "--device", "cpu", "--quick", "--sim", "--train", "--json", str(path),
+                                 "--curriculum", str(tiny_curriculum)])
     assert result.exit_code == 0, result.output
     r = json.loads(path.read_text())
     for model in ("policy", "resnet18"):
