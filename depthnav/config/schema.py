@@ -99,6 +99,8 @@ class CameraConfig:
 class PreprocessConfig:
     """The paper's pipeline, in its order; every step can be switched off (Table 2 ablation)."""
 
+    # the grayscale step (runtime/preprocess.py): linear is the paper's; log gives the near range more levels
+    encoding: Literal["linear", "log"] = "linear"
     resize: bool = True
     scale: float = 0.1  # 640x360 -> 64x36 with cv2.INTER_AREA
     crop: bool = True

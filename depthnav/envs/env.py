@@ -51,7 +51,7 @@ def pipeline_params(camera: CameraConfig, preprocess: PreprocessConfig) -> Pipel
     """The pipeline's parameters for a run config; on the direct path the render already has the small size."""
     q = preprocess
     size = (max(1, round(camera.width * q.scale)), max(1, round(camera.height * q.scale)))
-    return PipelineParams(gray_max_m=camera.gray_max_m, resize=q.resize, size=size, crop=q.crop,
+    return PipelineParams(gray_max_m=camera.gray_max_m, encoding=q.encoding, resize=q.resize, size=size, crop=q.crop,
                           keep_rows=q.keep_rows, inpaint=q.inpaint, inpaint_radius=q.inpaint_radius, noise=q.noise,
                           noise_std=q.noise_std, normalize=q.normalize, mean=q.mean, std=q.std)
 

@@ -19,6 +19,7 @@ import math
 import numpy as np
 
 from ..config.schema import CameraConfig, PreprocessConfig, TaskConfig
+from ..runtime.preprocess import gray_to_depth
 from ..sim.robot import RADIUS_M
 from ..sim.worlds import MAP_RES_M, World, clearance_map
 
@@ -48,7 +49,7 @@ class ReactiveController:
     def act(self, obs: np.ndarray, env=None) -> np.ndarray:
         img = obs[0]
         gray = (img * self.pre.std + self.pre.mean) * 255 if self.pre.normalize else img
-        depth = gray * (self.gray_max / 255.0)
+        depth = gray_to_depth(gray, self.gray_max, self.pre.encoding)
         obstacle = (depth < 0.85 * self.floor_depth) & (depth > 0)
         near = np.where(obstacle, depth, np.inf)
         clearance = np.array([np.min(s) for s in np.array_split(near, self.sectors, axis=1)])

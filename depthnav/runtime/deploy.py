@@ -61,8 +61,9 @@ class Navigator:
     def __init__(self, contract: dict[str, Any], folder: Path, quantized: bool = False, threads: int = 1):
         self.contract = contract
         stored = contract["preprocessing"]
-        self.pipeline = Pipeline(PipelineParams(**{f.name: tuple(stored[f.name]) if isinstance(stored[f.name], list)
-                                                   else stored[f.name] for f in dataclasses.fields(PipelineParams)}))
+        # a key a contract predates (encoding, near_m) keeps its default: those contracts were written with it
+        stored = {f.name: stored.get(f.name, f.default) for f in dataclasses.fields(PipelineParams)}
+        self.pipeline = Pipeline(PipelineParams(**{k: tuple(v) if isinstance(v, list) else v for k, v in stored.items()}))
         name = contract["quantized"]["file"] if quantized else contract["model"]["file"]
         self.session = session(Path(folder) / name, threads)
         self.input_name = contract["model"]["input"]

@@ -10,6 +10,9 @@ paper's order, each switchable (Table 2 ablation):
 Grayscale convention: ``gray = 255 * depth / gray_max_m`` with gray_max_m = 7.3 m, so the paper's
 collision rule (value <= 7) is a depth of at most 0.2 m; bright = far, dark = near, 0 = hole.
 Grayscale values stay float32 (not quantized to uint8): the conversion is exact and keeps the metric scale.
+``encoding: log`` (an option, not the paper's) spends the scale on the near range instead:
+``gray = 255 * ln(depth / near_m) / ln(gray_max_m / near_m)`` (near_m = 0.1 m; nearer depths read 1, never 0),
+so 0.2-2 m take 137 gray levels instead of 63 and the training noise of 15 levels is 6 cm at 0.3 m instead of 43.
 
 Resizing is hole-aware: INTER_AREA averages valid pixels only and a low-res pixel becomes a hole
 when under half its source pixels had data. A plain INTER_AREA would average holes (0 = "very
@@ -31,6 +34,8 @@ class PipelineParams:
     """Everything the pipeline needs; built from the run config, stored in the export contract."""
 
     gray_max_m: float = 7.3
+    encoding: str = "linear"  # linear: the paper's gray = 255 * d / gray_max_m; log: the near range gets more levels
+    near_m: float = 0.1  # log encoding: the depth at gray 0 (nearer depths read 1, since 0 means a hole)
     resize: bool = True
     size: tuple[int, int] = (64, 36)  # (width, height) after resizing: the native 640x360 times 0.1
     crop: bool = True
@@ -44,11 +49,22 @@ class PipelineParams:
     std: float = 0.5
 
 
-def depth_to_gray(depth_m: np.ndarray, gray_max_m: float) -> np.ndarray:
-    """Metric depth -> float32 grayscale in [0, 255] with fixed bounds (never the frame's own min/max)."""
+def depth_to_gray(depth_m: np.ndarray, gray_max_m: float, encoding: str = "linear", near_m: float = 0.1) -> np.ndarray:
+    """Metric depth -> float32 grayscale in [0, 255] with fixed bounds (never the frame's own min/max); 0 stays a hole."""
     if not np.all(np.isfinite(depth_m)):
         raise FrameError("depth frame contains NaN or inf values")
+    if encoding == "log":
+        with np.errstate(divide="ignore"):
+            gray = 255.0 * np.log(np.maximum(depth_m, 1e-6) / near_m) / np.log(gray_max_m / near_m)
+        return np.where(depth_m > 0, np.clip(gray, 1.0, 255.0), 0.0).astype(np.float32)
     return np.clip(depth_m * (255.0 / gray_max_m), 0.0, 255.0).astype(np.float32)
+
+
+def gray_to_depth(gray: np.ndarray, gray_max_m: float, encoding: str = "linear", near_m: float = 0.1) -> np.ndarray:
+    """The inverse of depth_to_gray (0 stays 0): a hand-written controller reads metres back from the image."""
+    if encoding == "log":
+        return np.where(gray > 0, near_m * np.exp(gray / 255.0 * np.log(gray_max_m / near_m)), 0.0).astype(np.float32)
+    return (gray * (gray_max_m / 255.0)).astype(np.float32)
 
 
 def resize(gray: np.ndarray, size: tuple[int, int]) -> np.ndarray:
@@ -99,7 +115,7 @@ class Pipeline:
                ) -> dict[str, np.ndarray]:
         """Every intermediate image, in order (for the ssim-check picture and for tests)."""
         q = self.params
-        out = {"raw": depth_to_gray(depth_m, q.gray_max_m)}
+        out = {"raw": depth_to_gray(depth_m, q.gray_max_m, q.encoding, q.near_m)}
         img = out["raw"]
         if q.resize:
             img = out["resized"] = resize(img, q.size)
