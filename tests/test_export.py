@@ -127,3 +127,28 @@ def test_replay_shadow_mode(exported, tmp_path):
     np.savez(empty, depth=np.zeros(3))
     result = runner.invoke(app, ["eval", "--replay", str(empty), "--export", str(out)])
     assert result.exit_code == 2 and "no 'frames' array" in result.output
+
+
+def test_a_log_encoded_policy_runs_the_same_on_the_robot(tmp_path):
+    """preprocess.encoding reaches the contract, and the torch-free Navigator applies it (parity <= 1e-5)."""
+    from dataclasses import replace
+
+    from depthnav.config.schema import PreprocessConfig
+
+    torch.manual_seed(1)
+    config = RunConfig(stages=(StageConfig(name="a", world="maze", max_steps=1),),
+                       preprocess=PreprocessConfig(encoding="log"))
+    policy = ActorCritic(config.network, (1, 27, 64), 0.22, 0.5)
+    with torch.no_grad():
+        policy.actor_head.weight.mul_(100)
+    path = tmp_path / "policy.pt"
+    ckpt.save(path, ckpt.policy_payload(policy, config))
+    contract = export(path, tmp_path / "export", frames=4)
+    assert contract["preprocessing"]["encoding"] == "log" and contract["parity"]["max_abs_diff"] <= 1e-5
+    nav = Navigator.from_export(tmp_path / "export")
+    frame = np.tile(np.linspace(300, 4000, 640).astype(np.uint16), (360, 1))
+    obs = Pipeline(replace(pipeline_params(config.camera, config.preprocess), noise=False))(frame / 1000.0)
+    assert obs.shape == (1, 27, 64)
+    with torch.no_grad():
+        expected = DeterministicActor(policy).eval()(torch.from_numpy(obs[None].astype(np.float32)))[0].numpy()
+    assert np.abs(np.array(nav.act(frame)) - expected).max() <= 1e-5

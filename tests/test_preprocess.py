@@ -75,3 +75,21 @@ def test_noise_only_in_training_and_std_15():
 def test_all_hole_frame_is_left_for_the_caller():
     empty = np.zeros((27, 64), np.float32)
     assert (inpaint(empty, 3.0) == 0).all()
+
+
+def test_log_encoding_gives_the_near_range_the_scale_and_keeps_holes():
+    """encoding: log (an option; linear is the paper's): 0 stays a hole, 0.2 m and 2 m are 137 levels apart
+    (63 on the linear scale), the far bound is still 255, and gray_to_depth reads metres back."""
+    from depthnav.runtime.preprocess import gray_to_depth
+
+    depth = np.array([0.0, 0.05, 0.2, 2.0, 7.3, 9.0], np.float32)
+    log = depth_to_gray(depth, 7.3, "log")
+    lin = depth_to_gray(depth, 7.3)
+    assert log[0] == 0 and lin[0] == 0 and log[1] == 1.0  # nearer than near_m is near, never a hole
+    assert log[3] - log[2] == pytest.approx(136.8, abs=0.5) and lin[3] - lin[2] == pytest.approx(62.9, abs=0.5)
+    assert log[4] == log[5] == 255.0
+    assert np.allclose(gray_to_depth(log[2:5], 7.3, "log"), depth[2:5], rtol=1e-4)
+    assert np.allclose(gray_to_depth(lin[2:5], 7.3), depth[2:5], rtol=1e-4)
+    a = Pipeline(PipelineParams(encoding="log"))(frame())
+    b = Pipeline(PipelineParams())(frame())
+    assert a.shape == b.shape == (1, 27, 64) and a.min() >= -1 and a.max() <= 1 and not np.allclose(a, b)
