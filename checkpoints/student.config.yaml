@@ -1,4 +1,4 @@
-teacher: checkpoints/teacher-lr.pt
+teacher: checkpoints/teacher-inverse.pt
 expert_behind_m: 0.0
 worlds:
 - maze
@@ -63,6 +63,7 @@ camera:
     surface_hole_prob: 0.0
     noise_scale: 0.0
 preprocess:
+  encoding: log
   resize: true
   scale: 0.1
   crop: true
@@ -76,6 +77,7 @@ preprocess:
   std: 0.5
 task:
   collision_penalty: -100.0
+  motion_reward: 1.0
   max_episode_steps: 1000
   control_hz: 10.0
   v_max: 0.22
@@ -85,4 +87,6 @@ task:
   depth_rule_fraction: 0.05
   action_latency_steps: 0
   progress_reward: 0.0
+  clearance_penalty: 0.0
+  clearance_m: 0.25
 generator: null
