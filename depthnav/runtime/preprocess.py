@@ -54,8 +54,7 @@ def depth_to_gray(depth_m: np.ndarray, gray_max_m: float, encoding: str = "linea
     if not np.all(np.isfinite(depth_m)):
         raise FrameError("depth frame contains NaN or inf values")
     if encoding == "log":
-        with np.errstate(divide="ignore"):
-            gray = 255.0 * np.log(np.maximum(depth_m, 1e-6) / near_m) / np.log(gray_max_m / near_m)
+        gray = 255.0 * np.log(np.maximum(depth_m, 1e-6) / near_m) / np.log(gray_max_m / near_m)
         return np.where(depth_m > 0, np.clip(gray, 1.0, 255.0), 0.0).astype(np.float32)
     return np.clip(depth_m * (255.0 / gray_max_m), 0.0, 255.0).astype(np.float32)
 
