@@ -29,13 +29,16 @@ import numpy as np
 from ..errors import FrameError
 
 
+LOG_NEAR_M = 0.1  # log encoding: the depth at gray 0 (nearer depths read 1, since 0 means a hole)
+
+
 @dataclass(frozen=True)
 class PipelineParams:
     """Everything the pipeline needs; built from the run config, stored in the export contract."""
 
     gray_max_m: float = 7.3
     encoding: str = "linear"  # linear: the paper's gray = 255 * d / gray_max_m; log: the near range gets more levels
-    near_m: float = 0.1  # log encoding: the depth at gray 0 (nearer depths read 1, since 0 means a hole)
+    near_m: float = LOG_NEAR_M
     resize: bool = True
     size: tuple[int, int] = (64, 36)  # (width, height) after resizing: the native 640x360 times 0.1
     crop: bool = True
@@ -49,7 +52,8 @@ class PipelineParams:
     std: float = 0.5
 
 
-def depth_to_gray(depth_m: np.ndarray, gray_max_m: float, encoding: str = "linear", near_m: float = 0.1) -> np.ndarray:
+def depth_to_gray(depth_m: np.ndarray, gray_max_m: float, encoding: str = "linear",
+                  near_m: float = LOG_NEAR_M) -> np.ndarray:
     """Metric depth -> float32 grayscale in [0, 255] with fixed bounds (never the frame's own min/max); 0 stays a hole."""
     if not np.all(np.isfinite(depth_m)):
         raise FrameError("depth frame contains NaN or inf values")
@@ -59,7 +63,8 @@ def depth_to_gray(depth_m: np.ndarray, gray_max_m: float, encoding: str = "linea
     return np.clip(depth_m * (255.0 / gray_max_m), 0.0, 255.0).astype(np.float32)
 
 
-def gray_to_depth(gray: np.ndarray, gray_max_m: float, encoding: str = "linear", near_m: float = 0.1) -> np.ndarray:
+def gray_to_depth(gray: np.ndarray, gray_max_m: float, encoding: str = "linear",
+                  near_m: float = LOG_NEAR_M) -> np.ndarray:
     """The inverse of depth_to_gray (0 stays 0): a hand-written controller reads metres back from the image."""
     if encoding == "log":
         return np.where(gray > 0, near_m * np.exp(gray / 255.0 * np.log(gray_max_m / near_m)), 0.0).astype(np.float32)
