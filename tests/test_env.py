@@ -214,6 +214,22 @@ def test_progress_reward_pays_for_the_shortest_path_and_ends_at_the_goal(tmp_pat
     turned.close()
 
 
+def test_goal_reward_is_paid_once_and_ends_the_episode_as_terminal(tmp_path):
+    from depthnav.config.schema import TaskConfig
+
+    env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(progress_reward=10.0, goal_reward=100.0))
+    env.reset(seed=0, options={"pose": (0.5, 1.0, 0.0)})  # facing the goal cells on the east side
+    paid = []
+    for _ in range(200):
+        _, _, term, trunc, info = env.step(np.array([0.2, 0.0], np.float32))
+        paid.append(info["reward_terms"].get("goal", 0.0))
+        if term or trunc:
+            break
+    assert term and not trunc and info["goal_reached"] and info["collision"] is None  # not bootstrapped: the bonus is all
+    assert paid[-1] == 100.0 and sum(paid) == 100.0
+    env.close()
+
+
 def test_clearance_penalty_grows_as_the_robot_nears_a_wall(tmp_path):
     from depthnav.config.schema import TaskConfig
     from depthnav.sim.robot import RADIUS_M

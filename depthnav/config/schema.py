@@ -139,6 +139,10 @@ class TaskConfig:
     # shortest path to the goal region, and a training episode ends (truncated, bootstrapped) at the goal.
     # The policy never sees the goal; this only breaks the roaming reward's indifference to turning back.
     progress_reward: float = 0.0
+    # A privileged training signal for a teacher (0 = off): paid once on reaching the goal region, which then ends
+    # the episode as terminal (not bootstrapped). Where the goal is a strip along a wall (a hall's east wall, 0.6 m
+    # deep), progress alone does not pay for driving that close to a wall the policy cannot tell from the others.
+    goal_reward: float = 0.0
     # A privileged shaping term for a teacher (0 = off): per step, -clearance_penalty x (1 - gap / clearance_m)
     # while the robot's circumscribed circle is within clearance_m of a wall or obstacle on the map (any
     # direction, seen or not), so keeping away is learned before the -100 of a collision.
@@ -150,6 +154,7 @@ class TaskConfig:
         check(self.clearance_penalty >= 0, "clearance_penalty", f"must be >= 0, got {self.clearance_penalty}")
         check(self.clearance_m > 0, "clearance_m", f"must be > 0, got {self.clearance_m}")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
+        check(self.goal_reward >= 0, "goal_reward", f"must be >= 0, got {self.goal_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")
         check(self.collision_penalty <= 0, "collision_penalty", f"must be <= 0, got {self.collision_penalty}")
         check(self.max_episode_steps >= 1, "max_episode_steps", f"must be >= 1, got {self.max_episode_steps}")

@@ -15,7 +15,8 @@ teacher's observation of the current state, for distillation.
 
 ``world: procedural:<split>`` draws generated worlds (worldgen.py); training may randomize the sensor per
 episode (camera.randomize) and delay commands by a step (task.action_latency_steps); task.progress_reward
-adds a privileged shortest-path progress term for a teacher, task.clearance_penalty a privileged term for
+adds a privileged shortest-path progress term for a teacher, task.goal_reward a bonus that ends the episode at
+the goal, task.clearance_penalty a privileged term for
 coming near anything on the map.
 
 ``observation.history`` stacks the last observations (runtime/history.py; with ``privileged=True`` the
@@ -214,6 +215,9 @@ class DepthNavEnv(gym.Env):
             progress = before_m - self._to_goal if math.isfinite(before_m) and math.isfinite(self._to_goal) else 0.0
             terms["progress"] = self.task.progress_reward * progress
             truncated = truncated or (not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y))
+        if self.task.goal_reward > 0 and not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y):
+            terms["goal"] = self.task.goal_reward
+            terminated, truncated = True, False
         if self.task.clearance_penalty > 0 and not collision:
             terms["clearance"] = -self.task.clearance_penalty * max(0.0, 1.0 - self._gap_m() / self.task.clearance_m)
         return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)

@@ -182,10 +182,10 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
             n += 1
             use_teacher = rng.random() < beta
             stats["teacher_steps"] += int(use_teacher)
-            obs, _, terminated, truncated, _ = env.step(label if use_teacher else mine)
+            obs, _, terminated, truncated, info = env.step(label if use_teacher else mine)
             at_goal = teacher.ends_at_goal and env.world.in_goal(env.robot.pose.x, env.robot.pose.y)
             if terminated or truncated or at_goal or n >= frames:
-                stats["collisions"] += int(terminated)
+                stats["collisions"] += int(info["collision"] is not None)  # a goal_reward task also terminates
                 break
         stats["episodes"] += 1
     for env in envs:
