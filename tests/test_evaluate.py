@@ -58,6 +58,11 @@ def test_success_collision_and_timeout_on_purpose(corridor):
     short = ev.eval_spec(None, corridor, 2.0).make()
     idle = ev.run_episode(short, Constant(0.0, 0.0), seed=1)
     assert idle.outcome == "timeout" and idle.steps == 20
+    from depthnav.config.schema import RunConfig, StageConfig, TaskConfig
+
+    goal_task = RunConfig(stages=(StageConfig(name="s", world=corridor, max_steps=1),), task=TaskConfig(goal_reward=100.0))
+    rewarded = ev.eval_spec(goal_task, corridor, time_limit_s=60)  # the goal terminates the episode: still a success
+    assert ev.run_episode(rewarded.make(), ev.make_controller("map", rewarded), seed=1).outcome == "success"
     report = ev.summarize([success, crash, idle], {"policy": "mixed"})
     assert report["success_rate"] == report["collision_rate"] == report["timeout_rate"] == pytest.approx(1 / 3)
     assert report["collisions_by_class"]["wall"] == 1

@@ -275,3 +275,47 @@ def test_ctrl_c_during_a_checkpoint_write_waits_for_the_file(tmp_path, monkeypat
     finally:
         sig.signal(sig.SIGINT, previous)
     assert torch.equal(ckpt.load(tmp_path / "c.pt")["x"], torch.ones(3))
+
+
+ASYMMETRIC = """
+seed: 3
+observation: {kind: depth, range_encoding: inverse_depth}
+ppo: {rollout_steps: 64, minibatch_size: 32, epochs: 2, workers: 2, envs_per_worker: 2, policy_lr: 3.0e-4,
+      critic: privileged, critic_warmup_updates: 2}
+task: {max_episode_steps: 10}
+stages:
+  - {name: first, world: maze, max_steps: 192}
+"""
+
+
+def test_an_asymmetric_critic_reads_the_teachers_ranges_warms_up_alone_and_resumes_exactly(reference_run, tmp_path):
+    """ppo.critic privileged: the critic is an MLP on the 33 map ranges + last action while the actor keeps the
+    depth CNN from --init; the warm-up updates leave the actor as loaded; a run continued from a checkpoint
+    ends bit-identical to an uninterrupted one; the export holds the actor alone."""
+    from depthnav.rl.export import export
+
+    _, reference = reference_run
+    source = reference / "checkpoints" / "stage1_second.pt"
+    curriculum = tmp_path / "asym.yaml"
+    curriculum.write_text(ASYMMETRIC)
+    whole, part = tmp_path / "whole", tmp_path / "part"
+    for run_dir, extra in ((whole, []), (part, ["--max-steps", "128"])):
+        result = runner.invoke(app, ["train", str(curriculum), "--run-dir", str(run_dir), "--init", str(source), *extra])
+        assert result.exit_code == 0, result.output
+    start = ckpt.load(source)["policy"]
+    warm = ckpt.load(part / "checkpoints" / "latest.pt")
+    assert warm["critic_shape"] == [35] and warm["input_shape"] == [1, 27, 64]
+    assert warm["policy"]["critic_trunk.0.weight"].shape == (512, 35)
+    actor = [k for k in start if k.startswith("actor")]
+    assert all(torch.equal(warm["policy"][k], start[k]) for k in actor)  # two warm-up updates: the actor waits
+    final = ckpt.load(whole / "checkpoints" / "latest.pt")["policy"]
+    assert not all(torch.equal(final[k], start[k]) for k in actor)  # the third update trains it
+    warm["progress"]["max_steps"] = None  # as if killed after update 2: resume runs the stage to its end
+    ckpt.save(part / "checkpoints" / "latest.pt", warm)
+    result = runner.invoke(app, ["resume", str(part)])
+    assert result.exit_code == 0, result.output
+    resumed = ckpt.load(part / "checkpoints" / "latest.pt")["policy"]
+    assert all(torch.equal(resumed[k], final[k]) for k in final)
+    out = tmp_path / "export"
+    contract = export(whole / "checkpoints" / "latest.pt", out)
+    assert contract["parity"]["max_abs_diff"] <= 1e-5

@@ -206,6 +206,10 @@ class PPOConfig:
     workers: int = 0  # worker processes; 0 = one per CPU core (resolved and saved when a run starts)
     envs_per_worker: int = 4  # more envs per step batch the policy's inference (a batch of 8 costs what 2 do)
     threads: int = 2  # torch threads for the update (fixed, since exact resume needs the same count)
+    # `privileged`: an asymmetric critic (Pinto et al. 2017) on the teacher's observation (the map ranges that
+    # `observation`'s ray keys describe) while the actor sees depth; only the actor is exported
+    critic: Literal["same", "privileged"] = "same"
+    critic_warmup_updates: int = 0  # the run's first N updates fit the critic alone (a fine-tuned actor waits)
 
     def __post_init__(self) -> None:
         check(0 < self.gamma <= 1, "gamma", f"must be in (0, 1], got {self.gamma}")
@@ -221,6 +225,7 @@ class PPOConfig:
         check(self.workers >= 0, "workers", f"must be >= 0, got {self.workers}")
         check(self.envs_per_worker >= 1, "envs_per_worker", f"must be >= 1, got {self.envs_per_worker}")
         check(self.threads >= 1, "threads", f"must be >= 1, got {self.threads}")
+        check(self.critic_warmup_updates >= 0, "critic_warmup_updates", f"must be >= 0, got {self.critic_warmup_updates}")
 
 
 @dataclass(frozen=True)
@@ -338,6 +343,8 @@ class RunConfig:
         rows = round(self.camera.height * (self.preprocess.scale if self.preprocess.resize else 1))
         check(not self.preprocess.crop or self.preprocess.keep_rows < rows, "preprocess.keep_rows",
               f"must be < {rows} (the resized image height), got {self.preprocess.keep_rows}")
+        check(self.ppo.critic == "same" or self.observation.kind == "depth", "ppo.critic",
+              "privileged needs observation.kind depth (a ranges policy's critic sees the ranges already)")
 
 
 def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> RunConfig:

@@ -1,7 +1,8 @@
 """Worker processes (default one per core), each running a few envs, each env with its own PyBullet client and seed.
 
 Workers reset themselves when an episode ends and hand back the final observation (for the
-truncation bootstrap) and the episode's summary. Their whole state can be read and restored, which is
+truncation bootstrap) and the episode's summary; for a privileged spec (an asymmetric critic) also the
+teacher's observation of each, which the critic reads. Their whole state can be read and restored, which is
 what makes `depthnav resume` exact. Workers are started with "spawn" (no forked torch threads) and
 exit when the trainer's end of the pipe closes, so a killed trainer leaves no orphans.
 """
@@ -33,6 +34,7 @@ class _Slot:
 
     def __init__(self, spec: EnvSpec):
         self.env = spec.make()
+        self.privileged = spec.privileged
         self.tracker = EpisodeTracker()
 
     def reset(self, seed: int | None) -> np.ndarray:
@@ -46,14 +48,19 @@ class _Slot:
         tr.length += 1
         for k, v in info["reward_terms"].items():
             tr.terms[k] = tr.terms.get(k, 0.0) + v
-        episode, final_obs = None, None
+        episode, final_obs, final_critic = None, None, None
         if terminated or truncated:
             episode = {"return": tr.ret, "length": tr.length, "collision": info["collision"],
                        "hit_class": info["hit_class"], "distance_m": info["distance_m"],
                        "goal_reached": info["goal_reached"], "terms": dict(tr.terms)}
             final_obs = obs
+            final_critic = self.critic_obs()
             obs = self.reset(None)
-        return obs, reward, terminated, truncated, episode, final_obs
+        critic = (self.critic_obs(), final_critic) if self.privileged else None
+        return obs, reward, terminated, truncated, episode, final_obs, critic
+
+    def critic_obs(self) -> np.ndarray | None:
+        return self.env.privileged_obs() if self.privileged else None
 
     def get_state(self) -> dict:
         return {"env": self.env.get_state(), "ret": self.tracker.ret, "length": self.tracker.length,
@@ -127,6 +134,8 @@ def _answer(conn: Any, slots: list[_Slot], cmd: str, arg: Any) -> bool:
         conn.send(_each(slots, lambda s, seed: s.reset(seed), arg))
     elif cmd == "step":
         conn.send(_each(slots, lambda s, action: s.step(action), arg))
+    elif cmd == "critic_obs":
+        conn.send(_each(slots, lambda s, _: s.critic_obs(), [None] * len(slots)))
     elif cmd == "get_state":
         conn.send(_each(slots, lambda s, _: s.get_state(), [None] * len(slots)))
     elif cmd == "set_state":
@@ -195,6 +204,10 @@ class VecEnv:
 
     def step(self, actions: np.ndarray) -> list[tuple]:
         return self._call("step", list(actions))
+
+    def critic_obs(self) -> np.ndarray:
+        """Each env's teacher observation now (privileged specs): after a reset or a restored state."""
+        return np.stack(self._call("critic_obs"))
 
     def get_states(self) -> list[dict]:
         return self._call("get_state")

@@ -103,14 +103,14 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
     v_max = env.task.v_max
     while True:
         action = np.clip(controller.act(obs, env), env.action_space.low, env.action_space.high)
-        obs, _, terminated, truncated, info = env.step(action)
+        obs, _, _, truncated, info = env.step(action)
         steps += 1
         abs_w += abs(float(action[1]))
         spin_steps += float(action[0]) < 0.1 * v_max and abs(float(action[1])) > 0.2
         trajectory.append(info["pose"][:2])
         if on_step:
             on_step(env, obs, info)
-        if terminated:
+        if info["collision"] is not None:  # not `terminated`: a goal_reward task also terminates at the goal
             outcome, hit_class, collision = "collision", info["hit_class"], info["collision"]
             break
         if info["goal_reached"]:

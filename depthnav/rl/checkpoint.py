@@ -135,7 +135,9 @@ def policy_from(data: dict[str, Any], path: Path) -> tuple[ActorCritic, RunConfi
     """Rebuild the policy a checkpoint holds; a state that does not fit the architecture is an error."""
     config = config_of(data, path)
     shape = tuple(data.get("input_shape", (1, 27, 64)))
-    policy = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
+    critic_shape = data.get("critic_shape")  # an asymmetric critic's input (files without one: the actor's)
+    policy = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max,
+                         None if critic_shape is None else tuple(critic_shape))
     try:
         policy.load_state_dict(data["policy"])
     except (RuntimeError, KeyError, TypeError) as exc:
@@ -153,4 +155,5 @@ def load_policy(path: Path) -> tuple[ActorCritic, RunConfig, dict[str, Any]]:
 
 def policy_payload(policy: ActorCritic, config: RunConfig) -> dict[str, Any]:
     """The minimal payload of a shippable policy file (checkpoints/paper.pt)."""
-    return {"config": to_dict(config), "policy": policy.state_dict(), "input_shape": list(policy.input_shape)}
+    return {"config": to_dict(config), "policy": policy.state_dict(), "input_shape": list(policy.input_shape),
+            "critic_shape": list(policy.critic_shape)}

@@ -13,6 +13,9 @@ Choices the paper leaves open, and why:
   only needs log N(u) (the Jacobian cancels), but log_prob_action() returns the true density.
   The entropy bonus uses the Gaussian entropy of u (the squashed one has no closed form).
 - Evaluation uses the means: a = squash(mean).
+- An asymmetric critic (`ppo.critic: privileged`, Pinto et al. 2017) is the FC trunk on the teacher's
+  observation (`critic_shape`, map ranges) instead of a CNN on the frame: the value may use what the actor
+  cannot see, because only the actor is deployed.
 """
 
 from __future__ import annotations
@@ -51,11 +54,14 @@ def conv_trunk(net: NetworkConfig, input_shape: tuple[int, ...]) -> tuple[nn.Seq
 class ActorCritic(nn.Module):
     """Actor (4 outputs: mean and std of v and w, before squashing) and critic (1 output)."""
 
-    def __init__(self, net: NetworkConfig, input_shape: tuple[int, ...], v_max: float, w_max: float):
+    def __init__(self, net: NetworkConfig, input_shape: tuple[int, ...], v_max: float, w_max: float,
+                 critic_shape: tuple[int, ...] | None = None):
         super().__init__()
         self.input_shape = tuple(input_shape)
+        self.critic_shape = tuple(critic_shape) if critic_shape is not None else self.input_shape
+        self.asymmetric = self.critic_shape != self.input_shape
         self.actor_trunk, self.flatten_size = conv_trunk(net, self.input_shape)
-        self.critic_trunk, _ = conv_trunk(net, self.input_shape)
+        self.critic_trunk, _ = conv_trunk(net, self.critic_shape)
         self.actor_head = nn.Linear(net.fc2, 4)
         self.critic_head = nn.Linear(net.fc2, 1)
         self.register_buffer("v_max", torch.tensor(float(v_max)))
@@ -76,8 +82,9 @@ class ActorCritic(nn.Module):
         out = self.actor_head(self.actor_trunk(obs))
         return torch.distributions.Normal(out[:, :2], F.softplus(out[:, 2:]) + LOG_STD_FLOOR)
 
-    def value(self, obs: torch.Tensor) -> torch.Tensor:
-        return self.critic_head(self.critic_trunk(obs)).squeeze(-1)
+    def value(self, critic_obs: torch.Tensor) -> torch.Tensor:
+        """V of the critic's observation: the frame itself, or the teacher's for an asymmetric critic."""
+        return self.critic_head(self.critic_trunk(critic_obs)).squeeze(-1)
 
     def squash(self, u: torch.Tensor) -> torch.Tensor:
         """Pre-squash u -> (v, w) inside [0, v_max] x [-w_max, w_max]."""
@@ -95,16 +102,22 @@ class ActorCritic(nn.Module):
         return self.distribution(obs).log_prob(u).sum(-1) - self.log_abs_det_jacobian(u)
 
     @torch.no_grad()
-    def act(self, obs: torch.Tensor, deterministic: bool = False) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
-        """(action, pre-squash u, log N(u), value) for a batch of observations."""
+    def act(self, obs: torch.Tensor, deterministic: bool = False, critic_obs: torch.Tensor | None = None
+            ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor | None]:
+        """(action, pre-squash u, log N(u), value) for a batch; the value is None for an asymmetric
+        critic given no critic_obs (driving needs the actor only)."""
         dist = self.distribution(obs)
         u = dist.mean if deterministic else dist.sample()
-        return self.squash(u), u, dist.log_prob(u).sum(-1), self.value(obs)
+        if critic_obs is None and not self.asymmetric:
+            critic_obs = obs
+        value = None if critic_obs is None else self.value(critic_obs)
+        return self.squash(u), u, dist.log_prob(u).sum(-1), value
 
-    def evaluate(self, obs: torch.Tensor, u: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    def evaluate(self, obs: torch.Tensor, u: torch.Tensor, critic_obs: torch.Tensor
+                 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """(log N(u), Gaussian entropy, value) with gradients, for the PPO update."""
         dist = self.distribution(obs)
-        return dist.log_prob(u).sum(-1), dist.entropy().sum(-1), self.value(obs)
+        return dist.log_prob(u).sum(-1), dist.entropy().sum(-1), self.value(critic_obs)
 
 
 class DeterministicActor(nn.Module):

@@ -36,10 +36,11 @@ def compute_gae(rewards: np.ndarray, values: np.ndarray, next_values: np.ndarray
 
 
 class RolloutBuffer:
-    """(T, N) storage of one rollout from N envs."""
+    """(T, N) storage of one rollout from N envs (with the critic's own observations for an asymmetric one)."""
 
-    def __init__(self, steps: int, envs: int, obs_shape: tuple[int, ...]):
+    def __init__(self, steps: int, envs: int, obs_shape: tuple[int, ...], critic_shape: tuple[int, ...] | None = None):
         self.obs = np.zeros((steps, envs, *obs_shape), np.float32)
+        self.critic_obs = None if critic_shape is None else np.zeros((steps, envs, *critic_shape), np.float32)
         self.u = np.zeros((steps, envs, 2), np.float32)
         self.log_prob = np.zeros((steps, envs), np.float32)
         self.values = np.zeros((steps, envs), np.float32)
@@ -51,8 +52,11 @@ class RolloutBuffer:
     def flat(self, advantages: np.ndarray, returns: np.ndarray) -> dict[str, torch.Tensor]:
         n = self.rewards.size
         obs = torch.from_numpy(self.obs.reshape(n, *self.obs.shape[2:]))
+        obs = obs.contiguous(memory_format=torch.channels_last) if obs.dim() == 4 else obs
+        critic = obs if self.critic_obs is None else torch.from_numpy(self.critic_obs.reshape(n, *self.critic_obs.shape[2:]))
         return {
-            "obs": obs.contiguous(memory_format=torch.channels_last) if obs.dim() == 4 else obs,
+            "obs": obs,
+            "critic_obs": critic,
             "u": torch.from_numpy(self.u.reshape(n, 2)),
             "log_prob": torch.from_numpy(self.log_prob.reshape(n)),
             "advantages": torch.from_numpy(advantages.reshape(n)),
@@ -78,8 +82,11 @@ def make_optimizer(policy: ActorCritic, ppo: PPOConfig) -> torch.optim.Adam:
 
 
 def ppo_update(policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dict[str, torch.Tensor],
-               ppo: PPOConfig) -> UpdateStats:
-    """ppo.epochs passes over the batch in shuffled minibatches (torch's global RNG: part of the checkpoint)."""
+               ppo: PPOConfig, train_actor: bool = True) -> UpdateStats:
+    """ppo.epochs passes over the batch in shuffled minibatches (torch's global RNG: part of the checkpoint).
+
+    train_actor=False (a critic warm-up) fits the value alone: the actor's weights and Adam state stay put.
+    """
     n = batch["obs"].shape[0]
     sums = np.zeros(5)
     count = 0
@@ -87,7 +94,7 @@ def ppo_update(policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dic
         order = torch.randperm(n)
         for start in range(0, n - ppo.minibatch_size + 1, ppo.minibatch_size):
             idx = order[start : start + ppo.minibatch_size]
-            log_prob, entropy, value = policy.evaluate(batch["obs"][idx], batch["u"][idx])
+            log_prob, entropy, value = policy.evaluate(batch["obs"][idx], batch["u"][idx], batch["critic_obs"][idx])
             adv = batch["advantages"][idx]
             adv = (adv - adv.mean()) / (adv.std() + 1e-8)
             log_ratio = log_prob - batch["log_prob"][idx]
@@ -95,7 +102,7 @@ def ppo_update(policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dic
             policy_loss = -torch.min(ratio * adv, ratio.clamp(1 - ppo.clip, 1 + ppo.clip) * adv).mean()
             value_loss = 0.5 * (value - batch["returns"][idx]).pow(2).mean()
             entropy_mean = entropy.mean()
-            loss = policy_loss + value_loss - ppo.entropy_coef * entropy_mean
+            loss = policy_loss + value_loss - ppo.entropy_coef * entropy_mean if train_actor else value_loss
             if not torch.isfinite(loss):
                 raise TrainingDiverged(f"loss became {loss.item()} (policy {policy_loss.item()}, value {value_loss.item()})")
             optimizer.zero_grad(set_to_none=True)

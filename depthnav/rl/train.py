@@ -78,7 +78,7 @@ def stage_seeds(config: RunConfig, stage: int, n: int) -> list[int]:
 def env_spec(config: RunConfig, stage: StageConfig) -> EnvSpec:
     task = config.task if stage.max_episode_steps is None else replace(config.task, max_episode_steps=stage.max_episode_steps)
     return EnvSpec(stage.world, config.camera, config.preprocess, task, train=True, observation=config.observation,
-                   generator=stage.generator, sim=stage.sim)
+                   generator=stage.generator, sim=stage.sim, privileged=config.ppo.critic == "privileged")
 
 
 def stage_finished(stage: StageConfig, progress: Progress) -> str | None:
@@ -104,8 +104,11 @@ class Trainer:
         self.config, self.run_dir, self.progress, self.report = config, run_dir, progress, report
         probe = env_spec(config, config.stages[0]).make()  # one throwaway env tells the observation shape
         self.obs_shape = probe.observation_space.shape
+        self.critic_shape = None  # the critic reads the actor's observation
+        if config.ppo.critic == "privileged":
+            self.critic_shape = (probe.privileged_bounds()[0].size * config.observation.history,)
         probe.close()
-        self.policy = ActorCritic(config.network, self.obs_shape, config.task.v_max, config.task.w_max)
+        self.policy = ActorCritic(config.network, self.obs_shape, config.task.v_max, config.task.w_max, self.critic_shape)
         self.policy.to(memory_format=torch.channels_last)  # max-pool and conv backward run ~2x faster so on CPU
         self.optimizer = make_optimizer(self.policy, config.ppo)
         self.workers = num_workers(config)
@@ -154,24 +157,28 @@ class Trainer:
     def collect(self, vec: VecEnv, obs: np.ndarray, stage: StageConfig) -> tuple[dict[str, torch.Tensor], np.ndarray]:
         cfg, pr = self.config, self.progress
         steps = max(1, cfg.ppo.rollout_steps // self.n_envs)
-        buf = RolloutBuffer(steps, self.n_envs, self.obs_shape)
+        buf = RolloutBuffer(steps, self.n_envs, self.obs_shape, self.critic_shape)
         final_values: list[tuple[int, int, np.ndarray]] = []
         torch.set_num_threads(1)  # the workers need the other cores while collecting
+        critic = vec.critic_obs() if self.critic_shape else obs  # what the critic reads of the current step
         for t in range(steps):
-            action, u, log_prob, value = self.policy.act(torch.from_numpy(obs))
+            action, u, log_prob, value = self.policy.act(torch.from_numpy(obs), critic_obs=torch.from_numpy(critic))
             buf.obs[t], buf.u[t], buf.log_prob[t], buf.values[t] = obs, u.numpy(), log_prob.numpy(), value.numpy()
+            if self.critic_shape:
+                buf.critic_obs[t] = critic
             results = vec.step(action.numpy())
             obs = np.stack([r[0] for r in results])
-            for i, (_, reward, terminated, truncated, episode, final_obs) in enumerate(results):
+            critic = np.stack([r[6][0] for r in results]) if self.critic_shape else obs
+            for i, (_, reward, terminated, truncated, episode, final_obs, critics) in enumerate(results):
                 buf.rewards[t, i], buf.terminated[t, i], buf.truncated[t, i] = reward, terminated, truncated
                 if episode is not None:
-                    final_values.append((t, i, final_obs))
+                    final_values.append((t, i, critics[1] if self.critic_shape else final_obs))
                     self.log_episode(stage, episode)
             pr.step += self.n_envs
             pr.stage_steps += self.n_envs
         with torch.no_grad():
             buf.next_values[:-1] = buf.values[1:]
-            buf.next_values[-1] = self.policy.value(torch.from_numpy(obs)).numpy()
+            buf.next_values[-1] = self.policy.value(torch.from_numpy(critic)).numpy()
             if final_values:
                 finals = torch.from_numpy(np.stack([f for _, _, f in final_values]))
                 for (t, i, _), v in zip(final_values, self.policy.value(finals).numpy()):
@@ -182,7 +189,8 @@ class Trainer:
 
     def update(self, batch: dict[str, torch.Tensor]) -> UpdateStats:
         torch.set_num_threads(self.config.ppo.threads)
-        stats = ppo_update(self.policy, self.optimizer, batch, self.config.ppo)
+        warmup = self.progress.update < self.config.ppo.critic_warmup_updates
+        stats = ppo_update(self.policy, self.optimizer, batch, self.config.ppo, train_actor=not warmup)
         self.progress.update += 1
         return stats
 
@@ -336,7 +344,11 @@ def start(config: RunConfig, run_dir: Path, max_steps: int | None, force: bool, 
         if tuple(init_policy.input_shape) != tuple(trainer.obs_shape):
             raise CheckpointError(f"{init}: input {init_policy.input_shape} does not fit this run's {trainer.obs_shape}")
         try:
-            trainer.policy.load_state_dict(init_policy.state_dict())
+            if trainer.policy.asymmetric and not init_policy.asymmetric:  # a depth student: its actor, a new critic
+                trainer.policy.actor_trunk.load_state_dict(init_policy.actor_trunk.state_dict())
+                trainer.policy.actor_head.load_state_dict(init_policy.actor_head.state_dict())
+            else:
+                trainer.policy.load_state_dict(init_policy.state_dict())
         except RuntimeError:
             raise CheckpointError(f"{init}: weights do not fit this run's network") from None
         (run_dir / "init.txt").write_text(f"first stage initialised from {init} (sha256 {ckpt.sha256(init)})\n")
