@@ -101,3 +101,27 @@ def test_unknown_range_encoding_is_one_line(tmp_path):
     path.write_text("observation: {kind: ranges, range_encoding: log}\nstages: [{name: a, world: maze, max_steps: 10}]\n")
     with pytest.raises(ConfigError, match="range_encoding"):
         load_run_config(path)
+
+
+def test_heading_memory_is_the_turn_of_the_last_seconds_and_survives_a_state_roundtrip():
+    """observation.heading_memory_s: the sum of the executed w dt over each window, over pi (a teacher input)."""
+    from depthnav.config.schema import ObservationConfig
+    from depthnav.envs.env import DepthNavEnv
+
+    obs_cfg = ObservationConfig(kind="ranges", heading_memory_s=(1.0, 5.0))
+    env = DepthNavEnv("maze", observation=obs_cfg)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (33 + 2 + 2,) and env.observation_space.contains(obs) and np.all(obs[-2:] == 0)
+    for _ in range(20):  # 2 s of turning on the spot at 0.5 rad/s
+        obs, *_ = env.step(np.array([0.0, 0.5], np.float32))
+    assert obs[-2:] == pytest.approx([0.5 / np.pi, 1.0 / np.pi], abs=1e-6)
+    state = env.get_state()
+    for _ in range(5):
+        env.step(np.array([0.0, -0.5], np.float32))
+    env.set_state(state)
+    again, *_ = env.step(np.array([0.0, 0.0], np.float32))
+    assert again[-2:] == pytest.approx([0.45 / np.pi, 1.0 / np.pi], abs=1e-6)  # one still step pushed in
+    assert np.all(env.reset(seed=1)[0][-2:] == 0)
+    env.close()
+    with pytest.raises(Exception, match="a teacher \(ranges\) input"):
+        ObservationConfig(kind="depth", heading_memory_s=(2.0,))

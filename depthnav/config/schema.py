@@ -176,6 +176,9 @@ class ObservationConfig:
     # ranges: `distance` = range / max_range_m; `inverse_depth` = the depth rule's distance over each ray's
     # optical-axis depth (capped at 1): the rule's threshold is 1 on every ray and most of the scale is near
     range_encoding: Literal["distance", "inverse_depth"] = "distance"
+    # ranges: for each T, the heading change over the last T seconds from the policy's own executed turn rates
+    # (sum of w dt, over pi, clipped to [-1, 1]): a memory of where it was going, in a hall with nothing near
+    heading_memory_s: tuple[float, ...] = ()
     # temporal context (history.py): the observations of steps t, t-S, ..., t-(K-1)S stacked, newest first
     history: int = 1  # K
     history_stride: int = 1  # S, in control steps
@@ -186,6 +189,9 @@ class ObservationConfig:
         check(self.rays >= 2, "rays", f"must be >= 2, got {self.rays}")
         check(0 < self.fov_deg <= 360, "fov_deg", f"must be in (0, 360] degrees, got {self.fov_deg}")
         check(0.5 <= self.max_range_m <= 12, "max_range_m", f"must be in [0.5, 12] m, got {self.max_range_m}")
+        check(all(0 < t <= 60 for t in self.heading_memory_s), "heading_memory_s", "must be seconds in (0, 60]")
+        check(not self.heading_memory_s or self.kind == "ranges", "heading_memory_s",
+              "is a teacher (ranges) input for now: the depth CNN and the export have no vector input")
 
 
 @dataclass(frozen=True)

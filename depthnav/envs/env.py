@@ -108,6 +108,8 @@ class DepthNavEnv(gym.Env):
         self.steps = 0
         self.distance = 0.0
         self.last_action = np.zeros(2, np.float32)
+        # executed turn rates of the last max(heading_memory_s) seconds, oldest first (observation.heading_memory_s)
+        self.turn_history = np.zeros(round(max(self.observation.heading_memory_s, default=0) * self.task.control_hz))
         self.pending = np.zeros(2, np.float32)  # the command still to take effect (action_latency_steps: 1)
         self.last_depth: np.ndarray | None = None
         self.last_clean: np.ndarray | None = None
@@ -177,6 +179,7 @@ class DepthNavEnv(gym.Env):
         self.robot.set_pose(Pose(float(x), float(y), float(yaw)))
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
+        self.turn_history[:] = 0.0
         self.pending = np.zeros(2, np.float32)
         self._reward_maps()
         if self.task.progress_reward > 0:
@@ -195,6 +198,9 @@ class DepthNavEnv(gym.Env):
         if self.task.action_latency_steps:
             (v, w), self.pending = self.pending.tolist(), np.array([v, w], np.float32)
         self.last_action = np.array([v, w], np.float32)
+        if len(self.turn_history):
+            self.turn_history = np.roll(self.turn_history, -1)
+            self.turn_history[-1] = w
         before = self.robot.pose
         hit = self.robot.drive(v, w, self.dt)
         self.steps += 1
@@ -228,6 +234,8 @@ class DepthNavEnv(gym.Env):
         low, high = np.zeros(n, np.float32), np.ones(n, np.float32)
         if self.observation.last_action:
             low, high = np.concatenate([low, [0.0, -1.0]]), np.concatenate([high, [1.0, 1.0]])
+        k = len(self.observation.heading_memory_s)
+        low, high = np.concatenate([low, -np.ones(k)]), np.concatenate([high, np.ones(k)])
         return low.astype(np.float32), high.astype(np.float32)
 
     def privileged_obs(self) -> np.ndarray:
@@ -252,6 +260,10 @@ class DepthNavEnv(gym.Env):
         if self.observation.last_action:
             scaled = self.last_action / np.array([self.task.v_max, self.task.w_max], np.float32)
             obs = np.concatenate([obs, scaled])
+        if self.observation.heading_memory_s:
+            turned = [self.turn_history[len(self.turn_history) - round(t * self.task.control_hz):].sum() * self.dt / math.pi
+                      for t in self.observation.heading_memory_s]
+            obs = np.concatenate([obs, np.clip(turned, -1.0, 1.0)])
         return obs.astype(np.float32)
 
     def _observe(self) -> tuple[np.ndarray, bool]:
@@ -324,7 +336,8 @@ class DepthNavEnv(gym.Env):
                 "last_action": [float(a) for a in self.last_action], "pending": [float(a) for a in self.pending],
                 "world": [self.world_index, self.world_episodes], "camera": self._camera_sample(),
                 "to_goal": getattr(self, "_to_goal", None), "history": self.history.get_state(),
-                "privileged_history": self.privileged_history.get_state()}
+                "privileged_history": self.privileged_history.get_state(),
+                "turn_history": [float(w) for w in self.turn_history]}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -336,6 +349,8 @@ class DepthNavEnv(gym.Env):
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
         self.pending = np.array(state.get("pending", [0.0, 0.0]), np.float32)
+        if len(self.turn_history):
+            self.turn_history = np.array(state["turn_history"], np.float64)
         self._reward_maps()
         if self.task.progress_reward > 0:
             self._to_goal = state["to_goal"]
