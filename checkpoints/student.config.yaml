@@ -4,14 +4,12 @@ worlds:
 - maze
 - corridor
 - procedural:train
-rounds: 6
-frames_per_round: 30000
+rounds: 8
+frames_per_round: 40000
 beta:
 - 1.0
 - 0.5
 - 0.25
-- 0.0
-- 0.0
 - 0.0
 epochs: 3
 lr: 0.001
@@ -87,6 +85,7 @@ task:
   depth_rule_fraction: 0.05
   action_latency_steps: 0
   progress_reward: 0.0
+  goal_reward: 0.0
   clearance_penalty: 0.0
   clearance_m: 0.25
 generator: null

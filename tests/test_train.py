@@ -129,11 +129,11 @@ def test_nan_loss_stops_and_keeps_the_last_good_checkpoint(tiny_curriculum, tmp_
     real_update = training.ppo_update
     calls = []
 
-    def poisoned(policy, optimizer, batch, ppo):
+    def poisoned(policy, optimizer, batch, ppo, **kwargs):
         calls.append(1)
         if len(calls) == 2:
             batch["returns"][0] = float("nan")
-        return real_update(policy, optimizer, batch, ppo)
+        return real_update(policy, optimizer, batch, ppo, **kwargs)
 
     monkeypatch.setattr(training, "ppo_update", poisoned)
     run_dir = tmp_path / "run"
