@@ -123,5 +123,5 @@ def test_heading_memory_is_the_turn_of_the_last_seconds_and_survives_a_state_rou
     assert again[-2:] == pytest.approx([0.45 / np.pi, 1.0 / np.pi], abs=1e-6)  # one still step pushed in
     assert np.all(env.reset(seed=1)[0][-2:] == 0)
     env.close()
-    with pytest.raises(Exception, match="a teacher \(ranges\) input"):
+    with pytest.raises(Exception, match=r"a teacher \(ranges\) input"):
         ObservationConfig(kind="depth", heading_memory_s=(2.0,))

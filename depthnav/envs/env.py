@@ -16,8 +16,7 @@ teacher's observation of the current state, for distillation.
 ``world: procedural:<split>`` draws generated worlds (worldgen.py); training may randomize the sensor per
 episode (camera.randomize) and delay commands by a step (task.action_latency_steps); task.progress_reward
 adds a privileged shortest-path progress term for a teacher, task.goal_reward a bonus that ends the episode at
-the goal, task.clearance_penalty a privileged term for
-coming near anything on the map.
+the goal, task.clearance_penalty a privileged term for coming near anything on the map.
 
 ``observation.history`` stacks the last observations (runtime/history.py; with ``privileged=True`` the
 teacher's stack is kept beside a depth env's own, for distillation). ``sim="fast"`` swaps PyBullet's
