@@ -230,6 +230,23 @@ def test_goal_reward_is_paid_once_and_ends_the_episode_as_terminal(tmp_path):
     env.close()
 
 
+def test_wall_follow_reward_pays_driving_at_the_set_distance_from_a_wall(tmp_path):
+    from depthnav.config.schema import TaskConfig
+
+    env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(wall_follow_reward=1.0, wall_follow_m=0.4))
+    paid = {}
+    for y, v in ((0.65, 0.22), (0.55, 0.22), (0.65, 0.11), (0.65, 0.0), (1.0, 0.22)):  # floor y 0.25-1.75: y - 0.25 from the wall
+        env.reset(seed=0, options={"pose": (1.0, y, 0.0)})  # heading east, along the south wall
+        paid[y, v] = env.step(np.array([v, 0.0], np.float32))[4]["reward_terms"]["wall_follow"]
+    assert paid[0.65, 0.22] == pytest.approx(1.0, abs=0.15)  # on the set distance, at full speed
+    assert paid[0.65, 0.11] == pytest.approx(paid[0.65, 0.22] / 2, abs=0.01)  # in proportion to speed
+    assert paid[0.65, 0.0] == 0.0  # parking by a wall is not paid
+    assert paid[0.55, 0.22] == pytest.approx(0.5, abs=0.15)  # 0.3 m: halfway down the tent
+    assert paid[1.0, 0.22] == 0.0  # 0.75 m: out of the tent
+    assert "wall_follow" not in DepthNavEnv(str(write_world(tmp_path / "room.yaml"))).reset(seed=0)[1]["reward_terms"]
+    env.close()
+
+
 def test_clearance_penalty_grows_as_the_robot_nears_a_wall(tmp_path):
     from depthnav.config.schema import TaskConfig
     from depthnav.sim.robot import RADIUS_M

@@ -148,11 +148,19 @@ class TaskConfig:
     # direction, seen or not), so keeping away is learned before the -100 of a collision.
     clearance_penalty: float = 0.0
     clearance_m: float = 0.25
+    # A privileged shaping term for a teacher (0 = off): per step, wall_follow_reward x v / v_max x a tent that is 1
+    # with the robot's centre wall_follow_m from the nearest wall (walls only: circling an obstacle is not paid)
+    # and 0 at half or 1.5 times that. Driving along walls is the memoryless way to reach a goal on the boundary
+    # (the hand rule), such as a hall's east strip 0.6 m deep that a policy keeping a metre from walls never enters.
+    wall_follow_reward: float = 0.0
+    wall_follow_m: float = 0.4
 
     def __post_init__(self) -> None:
         check(self.motion_reward >= 0, "motion_reward", f"must be >= 0, got {self.motion_reward}")
         check(self.clearance_penalty >= 0, "clearance_penalty", f"must be >= 0, got {self.clearance_penalty}")
         check(self.clearance_m > 0, "clearance_m", f"must be > 0, got {self.clearance_m}")
+        check(self.wall_follow_reward >= 0, "wall_follow_reward", f"must be >= 0, got {self.wall_follow_reward}")
+        check(self.wall_follow_m > 0, "wall_follow_m", f"must be > 0, got {self.wall_follow_m}")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
         check(self.goal_reward >= 0, "goal_reward", f"must be >= 0, got {self.goal_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")

@@ -16,7 +16,8 @@ teacher's observation of the current state, for distillation.
 ``world: procedural:<split>`` draws generated worlds (worldgen.py); training may randomize the sensor per
 episode (camera.randomize) and delay commands by a step (task.action_latency_steps); task.progress_reward
 adds a privileged shortest-path progress term for a teacher, task.goal_reward a bonus that ends the episode at
-the goal, task.clearance_penalty a privileged term for coming near anything on the map.
+the goal, task.clearance_penalty a privileged term for coming near anything on the map, task.wall_follow_reward one for
+driving along a wall.
 
 ``observation.history`` stacks the last observations (runtime/history.py; with ``privileged=True`` the
 teacher's stack is kept beside a depth env's own, for distillation). ``sim="fast"`` swaps PyBullet's
@@ -225,6 +226,9 @@ class DepthNavEnv(gym.Env):
             terminated, truncated = True, False
         if self.task.clearance_penalty > 0 and not collision:
             terms["clearance"] = -self.task.clearance_penalty * max(0.0, 1.0 - self._gap_m() / self.task.clearance_m)
+        if self.task.wall_follow_reward > 0 and not collision:
+            off = abs(self._map_value(self._wall_distance) - self.task.wall_follow_m) / (0.5 * self.task.wall_follow_m)
+            terms["wall_follow"] = self.task.wall_follow_reward * v / self.task.v_max * max(0.0, 1.0 - off)
         return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
 
     # -- internals ------------------------------------------------------------------------------------
@@ -302,12 +306,19 @@ class DepthNavEnv(gym.Env):
             self._goal_distance = self.world.goal_distance(RADIUS_M)
         if self.task.clearance_penalty > 0:
             self._clearance = clearance_map(self.world.occupancy)
+        if self.task.wall_follow_reward > 0:
+            # walls only, not this layout's obstacles; less half a pixel: to the face of the nearest wall pixel
+            self._wall_distance = clearance_map(self.world.static_map) - MAP_RES_M / 2
+
+    def _map_value(self, grid: np.ndarray) -> float:
+        """The value of a 2-D map (MAP_RES_M pixels) under the robot's centre, clamped to the map."""
+        r, c = int(self.robot.pose.y / MAP_RES_M), int(self.robot.pose.x / MAP_RES_M)
+        rows, cols = grid.shape
+        return float(grid[min(max(r, 0), rows - 1), min(max(c, 0), cols - 1)])
 
     def _gap_m(self) -> float:
         """Metres from the robot's circumscribed circle to the nearest wall or obstacle on the map."""
-        r, c = int(self.robot.pose.y / MAP_RES_M), int(self.robot.pose.x / MAP_RES_M)
-        rows, cols = self._clearance.shape
-        return float(self._clearance[min(max(r, 0), rows - 1), min(max(c, 0), cols - 1)]) - RADIUS_M
+        return self._map_value(self._clearance) - RADIUS_M
 
     def _nearest_class(self) -> str:
         if self.sim == "fast":
