@@ -1,4 +1,4 @@
-teacher: checkpoints/teacher-inverse.pt
+teacher: checkpoints/teacher-wall.pt
 expert_behind_m: 0.0
 worlds:
 - maze
@@ -88,4 +88,6 @@ task:
   goal_reward: 0.0
   clearance_penalty: 0.0
   clearance_m: 0.25
+  wall_follow_reward: 0.0
+  wall_follow_m: 0.4
 generator: null
