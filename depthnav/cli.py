@@ -120,11 +120,15 @@ def train(
 
 @app.command()
 @cli_errors
-def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by depthnav train")]) -> None:
-    """Continue an interrupted run exactly, to the end its train command set."""
+def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by depthnav train or depthnav distill")]) -> None:
+    """Continue an interrupted run exactly, to the end its train (or distill) command set."""
     from .rl import train as training
+    from .rl.distill import is_distill_run, resume_distill
 
-    _run_training(lambda report: training.resume(run_dir, report), run_dir, None)
+    if is_distill_run(run_dir):
+        _run_distill(lambda report: resume_distill(run_dir, report), run_dir)
+    else:
+        _run_training(lambda report: training.resume(run_dir, report), run_dir, None)
 
 
 @app.command()
@@ -145,13 +149,22 @@ def distill(
     if teacher is not None:
         config = replace(config, teacher=str(teacher))
     run_dir = run_dir or Path("runs") / f"{config_path.stem}-seed{config.seed}"
+    _run_distill(lambda report: run(config, run_dir, force, report), run_dir)
 
+
+def _run_distill(run: Callable, run_dir: Path) -> None:
+    """Drive a distill or its resume, a line per round; Ctrl-C keeps the finished rounds."""
     def report(row: dict) -> None:
         console.print(f"round {row['round']}: beta {row['beta']}, {row['frames']:,} frames, loss {row['loss']:.4f}, "
                       f"validation success {row['val_success']:.0%} collision {row['val_collision']:.0%} "
                       f"(collect {row['collect_s']} s, fit {row['fit_s']} s, validate {row['val_s']} s)", highlight=False)
 
-    summary = run(config, run_dir, force, report)
+    try:
+        summary = run(report)
+    except KeyboardInterrupt:
+        err.print(f"interrupted: the finished rounds are kept in {run_dir}; continue with: depthnav resume {run_dir}",
+                  highlight=False)
+        raise typer.Exit(130) from None
     console.print(f"distilled: {run_dir}/student.pt (best validation success {summary['best_val_success']:.0%})")
 
 

@@ -13,7 +13,7 @@ from depthnav.rl import checkpoint as ckpt
 from depthnav.rl.checkpoint import load_policy
 from depthnav.cli import app
 from depthnav.config.schema import NetworkConfig, ObservationConfig, RunConfig, StageConfig
-from depthnav.rl.distill import DistillConfig, _fit, normalized
+from depthnav.rl.distill import DistillConfig, _fit, distill, load_distill_config, normalized
 from depthnav.rl.policy import ActorCritic
 
 runner = CliRunner()
@@ -67,6 +67,69 @@ def test_distill_end_to_end_writes_a_depth_student(tmp_path):
     # the student is an ordinary policy: export refuses the teacher, takes the student
     result = runner.invoke(app, ["export", "--checkpoint", str(teacher), "--out", str(tmp_path / "exp")])
     assert result.exit_code == 2 and "teacher sees the ground-truth map" in result.output
+
+
+def test_an_interrupted_distillation_resumes_to_the_uninterrupted_result(tmp_path):
+    """Killed after round 0 (Ctrl-C in the round's report), `depthnav resume` redoes nothing and ends with the
+    student, metrics and pick of a run that was never stopped."""
+    teacher = save_policy(tmp_path / "teacher.pt", "ranges")
+    cfg = tmp_path / "student.yaml"
+    cfg.write_text(f"teacher: {teacher}\nworlds: [maze]\nrounds: 2\nframes_per_round: 120\n"
+                   "epochs: 2\nvalidation_episodes: 1\nvalidation_time_s: 1\nsim: fast\nworkers: 1\n"
+                   "network: {fc1: 32, fc2: 32}\n")
+    config = load_distill_config(cfg)
+    distill(config, tmp_path / "straight", False, lambda row: None)
+
+    def stop(row: dict) -> None:
+        raise KeyboardInterrupt
+
+    try:
+        distill(config, tmp_path / "stopped", False, stop)
+    except KeyboardInterrupt:
+        pass
+    assert (tmp_path / "stopped" / "data" / "round0.npz").exists() and not (tmp_path / "stopped" / "summary.json").exists()
+    result = runner.invoke(app, ["resume", str(tmp_path / "stopped")])
+    assert result.exit_code == 0, result.output
+    assert "round 0:" not in result.output and "round 1:" in result.output
+    drop = lambda rows: [{k: v for k, v in r.items() if not k.endswith("_s")} for r in rows]  # noqa: E731 - timings
+    rows = {name: drop(csv.DictReader(open(tmp_path / name / "metrics.csv"))) for name in ("straight", "stopped")}
+    assert rows["stopped"] == rows["straight"] and len(rows["straight"]) == 2
+    for name in ("latest.pt", "student.pt"):
+        a, b = ckpt.load(tmp_path / "straight" / name), ckpt.load(tmp_path / "stopped" / name)
+        assert a["distill_round"] == b["distill_round"]
+        assert all(torch.equal(a["policy"][k], b["policy"][k]) for k in a["policy"])
+    assert not (tmp_path / "stopped" / "data").exists()  # the aggregate is dropped once the run is done
+    result = runner.invoke(app, ["resume", str(tmp_path / "stopped")])
+    assert result.exit_code == 2 and "already finished" in result.output
+
+
+def test_resume_of_a_distillation_with_bad_state_is_one_line(tmp_path):
+    teacher = save_policy(tmp_path / "teacher.pt", "ranges")
+    cfg = tmp_path / "student.yaml"
+    cfg.write_text(f"teacher: {teacher}\nworlds: [maze]\nrounds: 2\nframes_per_round: 100\nepochs: 1\n"
+                   "validation_episodes: 1\nvalidation_time_s: 1\nsim: fast\nworkers: 1\nnetwork: {fc1: 32, fc2: 32}\n")
+    run = tmp_path / "run"
+
+    def stop(row: dict) -> None:
+        raise KeyboardInterrupt
+
+    try:
+        distill(load_distill_config(cfg), run, False, stop)
+    except KeyboardInterrupt:
+        pass
+    (run / "data" / "round0.npz").write_bytes(b"not numpy")
+    result = runner.invoke(app, ["resume", str(run)])
+    assert result.exit_code == 2 and "round0.npz" in result.output and "Traceback" not in result.output
+    save_policy(teacher, "ranges")  # the same weights, but a new file: fine; other weights are not
+    torch.manual_seed(5)
+    other = ActorCritic(NetworkConfig(fc1=32, fc2=32), (35,), 0.22, 2.84)
+    data = ckpt.load(teacher)
+    ckpt.save(teacher, {**data, "policy": other.state_dict()})
+    result = runner.invoke(app, ["resume", str(run)])
+    assert result.exit_code == 2 and "teacher changed" in result.output
+    (run / "latest.pt").write_bytes(b"")
+    result = runner.invoke(app, ["resume", str(run)])
+    assert result.exit_code == 2 and "latest.pt" in result.output
 
 
 def test_distill_from_the_map_expert(tmp_path):

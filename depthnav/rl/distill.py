@@ -18,6 +18,7 @@ from __future__ import annotations
 import csv
 import json
 import multiprocessing as mp
+import os
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -215,40 +216,80 @@ def _validate(config: DistillConfig, student: ActorCritic, student_config: RunCo
 def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[[dict], None]) -> dict:
     """Run every DAgger round; write student.pt (best on validation), latest.pt, metrics.csv, a curve PNG."""
     teacher_file = _load_teacher(config)
-    teacher = _teacher(config, teacher_file)
+    _teacher(config, teacher_file)  # refuses a depth teacher before the run directory is touched
     if run_dir.exists() and any(run_dir.iterdir()):
         if not force:
-            raise RunDirError(f"{run_dir}: run directory exists; pass --force to start over")
+            raise RunDirError(f"{run_dir}: run directory exists; pass --force to start over (or depthnav resume it)")
         import shutil
 
         shutil.rmtree(run_dir)
     run_dir.mkdir(parents=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
+    return _rounds(config, run_dir, teacher_file, None, report)
+
+
+def is_distill_run(run_dir: Path) -> bool:
+    """A run directory made by `depthnav distill` (its config names a teacher), not by `depthnav train`."""
+    path = run_dir / "config.yaml"
+    return path.is_file() and not (run_dir / "checkpoints").exists() and "teacher" in (load_yaml(path) or {})
+
+
+def resume_distill(run_dir: Path, report: Callable[[dict], None]) -> dict:
+    """Continue an interrupted DAgger run after its last finished round, to the same result as an
+    uninterrupted run: the aggregate so far (data/), the student, its optimizer and the torch RNG are restored."""
+    path = run_dir / "config.yaml"
+    config = build(DistillConfig, load_yaml(path), path)
+    if (run_dir / "summary.json").exists():
+        raise RunDirError(f"{run_dir}: this distillation already finished; nothing to resume")
+    latest = run_dir / "latest.pt"
+    state = ckpt.load(latest) if latest.exists() else None  # killed in round 0: start the rounds again
+    if state is not None and "distill_state" not in state:
+        raise CheckpointError(f"{latest}: no DAgger state to resume from (written by an older depthnav)")
+    return _rounds(config, run_dir, _load_teacher(config), state, report)
+
+
+def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, state: dict | None,
+            report: Callable[[dict], None]) -> dict:
+    """The rounds from the first unfinished one; each ends with its data, student.pt if best, then latest.pt."""
+    teacher = _teacher(config, teacher_file)
+    teacher_sha = None if teacher_file is None else ckpt.sha256(Path(config.teacher))
     torch.manual_seed(config.seed)
     student_config = config.student_run_config(teacher.observation)
     probe = _env(config, config.worlds[0], teacher, train=False)
     shape = probe.observation_space.shape
     probe.close()
     student = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
-    actor_params = student.actor_parameters()
-    optimizer = torch.optim.Adam(actor_params, lr=config.lr)
+    optimizer = torch.optim.Adam(student.actor_parameters(), lr=config.lr)
     data_obs: list[np.ndarray] = []
     data_act: list[np.ndarray] = []
-    rows = []
-    best = -1.0
+    rows: list[dict] = []
+    best, first = -1.0, 0
+    if state is not None:
+        saved = state["distill_state"]
+        if saved["teacher_sha256"] != teacher_sha:
+            raise RunDirError(f"{config.teacher}: the teacher changed since {run_dir} started; start over with --force")
+        student.load_state_dict(ckpt.policy_from(state, run_dir / "latest.pt")[0].state_dict())
+        optimizer.load_state_dict(saved["optimizer"])
+        torch.set_rng_state(saved["torch_rng"])
+        rows, best, first = list(saved["rows"]), float(saved["best"]), int(saved["round"]) + 1
+        for rnd in range(first):
+            obs, act = _load_round(run_dir, rnd)
+            data_obs.append(obs)
+            data_act.append(act)
     ctx = mp.get_context("spawn")
     with ctx.Pool(config.workers) as pool:
-        for rnd in range(config.rounds):
+        for rnd in range(first, config.rounds):
             started = time.perf_counter()
             beta = config.beta[min(rnd, len(config.beta) - 1)]
-            state = {"shape": shape, "weights": {k: v.clone() for k, v in student.state_dict().items()}}
+            weights = {"shape": shape, "weights": {k: v.clone() for k, v in student.state_dict().items()}}
             share = -(-config.frames_per_round // config.workers)
-            jobs = [(config, teacher_file, state, beta, config.seed * 1000 + rnd * 16 + w, share)
+            jobs = [(config, teacher_file, weights, beta, config.seed * 1000 + rnd * 16 + w, share)
                     for w in range(config.workers)]
             parts = pool.map(_collect, jobs)
             collect_s = time.perf_counter() - started
-            data_obs += [p[0] for p in parts]
-            data_act += [p[1] for p in parts]
+            data_obs.append(np.concatenate([p[0] for p in parts]))
+            data_act.append(np.concatenate([p[1] for p in parts]))
+            _save_round(run_dir, rnd, data_obs[-1], data_act[-1])
             episodes = sum(p[2]["episodes"] for p in parts)
             collisions = sum(p[2]["collisions"] for p in parts)
             t0 = time.perf_counter()
@@ -265,19 +306,46 @@ def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[
                    "val_s": round(val_s, 1)}
             rows.append(row)
             _write_rows(run_dir / "metrics.csv", rows)
-            payload = ckpt.policy_payload(student, student_config)
-            ckpt.save(run_dir / "latest.pt", {**payload, "distill_round": rnd, "val_success": success})
-            if success > best:
+            payload = {**ckpt.policy_payload(student, student_config), "distill_round": rnd, "val_success": success}
+            if success > best:  # before latest.pt: a kill in between redoes this round, which writes it again
                 best = success
-                ckpt.save(run_dir / "student.pt", {**payload, "distill_round": rnd, "val_success": success})
+                ckpt.save(run_dir / "student.pt", payload)
+            ckpt.save(run_dir / "latest.pt", {**payload, "distill_state": {
+                "round": rnd, "rows": rows, "best": best, "optimizer": optimizer.state_dict(),
+                "torch_rng": torch.get_rng_state(), "teacher_sha256": teacher_sha}})
             report(row)
-    summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher,
-               "teacher_sha256": None if teacher_file is None else ckpt.sha256(Path(config.teacher))}
+    summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher, "teacher_sha256": teacher_sha}
     (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    import shutil
+
+    shutil.rmtree(run_dir / "data", ignore_errors=True)  # the aggregate (~190 MB a round of 40k frames) is done with
     from ..evaluation.plots import distill_curve
 
     distill_curve(rows, run_dir / "distill_curve.png")
     return summary
+
+
+def _save_round(run_dir: Path, rnd: int, obs: np.ndarray, actions: np.ndarray) -> None:
+    """One round's frames and labels, written atomically (a temp file, fsync, os.replace)."""
+    path = run_dir / "data" / f"round{rnd}.npz"
+    path.parent.mkdir(exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        np.savez(f, obs=obs, actions=actions)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _load_round(run_dir: Path, rnd: int) -> tuple[np.ndarray, np.ndarray]:
+    path = run_dir / "data" / f"round{rnd}.npz"
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return data["obs"], data["actions"]
+    except Exception as exc:  # noqa: BLE001 - missing, truncated or foreign: one line
+        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise RunDirError(f"{path}: round {rnd}'s DAgger data is unreadable ({reason[:120]}); "
+                          "start over with depthnav distill --force") from None
 
 
 def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray, actions: np.ndarray,
