@@ -20,12 +20,14 @@ test: $(STAMP)
 
 # The navigating policy: the privileged ranges teacher (PPO on inverse-depth ranges with the progress and
 # wall-following terms, policy LR 1e-4; ~38 min here), then the depth student (DAgger on the fast backend,
-# near-range grayscale, 8 rounds of 40k frames; ~27 min here). The teacher run resumes if interrupted; its
-# best_validation.pt (picked over latest.pt on 60 validation episodes) is distilled.
+# near-range grayscale, 8 rounds of 40k frames; ~27 min here). Both resume if interrupted (make train again); the
+# teacher's best_validation.pt (picked over latest.pt on 60 validation episodes) is distilled.
 train: $(STAMP)
 	test -f runs/teacher/summary.json && grep -q '"finished": true' runs/teacher/summary.json || \
 		{ test -d runs/teacher && $(BIN)/depthnav resume runs/teacher || $(BIN)/depthnav train curricula/teacher-wall.yaml --run-dir runs/teacher; }
-	$(BIN)/depthnav distill curricula/student-wall.yaml --run-dir runs/student --teacher runs/teacher/checkpoints/best_validation.pt --force
+	test -f runs/student/summary.json || \
+		{ test -f runs/student/config.yaml && $(BIN)/depthnav resume runs/student || \
+		  $(BIN)/depthnav distill curricula/student-wall.yaml --run-dir runs/student --teacher runs/teacher/checkpoints/best_validation.pt --force; }
 
 # The paper's method as the paper states it (pure PPO from depth, Table 1 values): hours on 2 cores.
 train-paper: $(STAMP)
