@@ -82,6 +82,35 @@ def test_local_sweep_runs_every_trial_then_reruns_nothing(tmp_path):
     assert stamps == {k: (tmp_path / "out" / k / "trial.json").stat().st_mtime_ns for k in done}
 
 
+def test_a_distill_sweep_trains_and_evaluates_a_student_per_row(tmp_path):
+    """kind: distill: each trial is a DAgger run of the file's teacher with the row's overrides, on a real local
+    Ray; the row's setting reaches the student it evaluates."""
+    from depthnav.rl.checkpoint import load_policy
+    from test_distill import save_policy
+
+    teacher = save_policy(tmp_path / "teacher.pt", "ranges")
+    (tmp_path / "student.yaml").write_text(
+        f"teacher: {teacher}\nworlds: [maze]\nrounds: 1\nframes_per_round: 100\nepochs: 1\nvalidation_episodes: 1\n"
+        "validation_world: maze\nvalidation_time_s: 1\nsim: fast\nnetwork: {fc1: 32, fc2: 32}\n")
+    path = tmp_path / "sweep.yaml"
+    path.write_text("kind: distill\ncurriculum: student.yaml\n"
+                    "rows:\n  - {name: full}\n  - {name: no_inpaint, set: [preprocess.inpaint=false]}\n"
+                    "seeds: [0]\neval: {worlds: [maze], episodes: 1, time_limit_s: 2}\n")
+    proc = sweep_cli(str(path), "--out", str(tmp_path / "out"), cwd=tmp_path)
+    output, _ = proc.communicate(timeout=600)
+    assert proc.returncode == 0, output
+    done = records(tmp_path / "out")
+    assert sorted(done) == ["full/seed0", "no_inpaint/seed0"]
+    assert all(r["status"] == "done" and r["steps"] == 100 and r["best_round"] == 0 for r in done.values()), done
+    inpaint = {row: load_policy(tmp_path / "out" / row / "seed0/run/student.pt")[1].preprocess.inpaint
+               for row in ("full", "no_inpaint")}
+    assert inpaint == {"full": True, "no_inpaint": False}
+    assert "| no_inpaint | 1 |" in (tmp_path / "out" / "sweep.md").read_text()
+    path.write_text(path.read_text() + "max_steps: 1000\n")
+    result = runner.invoke(app, ["sweep", str(path), "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2 and "max_steps" in result.output
+
+
 def _wait_for(predicate, timeout: float, proc: subprocess.Popen | None = None) -> None:
     end = time.time() + timeout
     while time.time() < end:

@@ -23,7 +23,7 @@ import time
 import traceback
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Optional
+from typing import Callable, Literal, Optional
 
 import numpy as np
 
@@ -66,6 +66,9 @@ class SweepConfig:
     max_steps: Optional[int] = None  # per trial: one fixed budget for every row
     eval: SweepEvalConfig = field(default_factory=SweepEvalConfig)
     cpus_per_trial: float = 1.0  # Ray resources of one trial; its trainer gets max(1, int(cpus)) workers
+    # train: each trial is `depthnav train CURRICULUM`; distill: `depthnav distill FILE` (a DAgger student of the
+    # file's teacher; rows override the distillation file; its student.pt, the best round on validation, is evaluated)
+    kind: Literal["train", "distill"] = "train"
 
     def __post_init__(self) -> None:
         check(len(self.rows) >= 1, "rows", "needs at least one row")
@@ -74,6 +77,8 @@ class SweepConfig:
         check(len(self.seeds) >= 1 and len(set(self.seeds)) == len(self.seeds), "seeds", "needs distinct seeds")
         check(self.max_steps is None or self.max_steps >= 1, "max_steps", f"must be >= 1, got {self.max_steps}")
         check(self.cpus_per_trial > 0, "cpus_per_trial", f"must be > 0, got {self.cpus_per_trial}")
+        check(self.kind == "train" or self.max_steps is None, "max_steps",
+              "is a train budget; a distill trial's budget is its file's rounds and frames_per_round")
 
 
 @dataclass(frozen=True)
@@ -89,7 +94,6 @@ class Trial:
 
 def load_sweep(path: Path) -> SweepConfig:
     """The sweep file, strictly: unknown keys, wrong types, bad overrides or worlds are one ConfigError."""
-    from ..config.schema import load_run_config
     from ..sim.worldgen import check_world
 
     config = build(SweepConfig, load_yaml(path), path)
@@ -99,7 +103,7 @@ def load_sweep(path: Path) -> SweepConfig:
     config = SweepConfig(**{**config.__dict__, "curriculum": str(base.resolve())})  # Ray workers start elsewhere
     for i, row in enumerate(config.rows):
         try:
-            load_run_config(base, list(row.set), config.seeds[0])
+            _load_trial_config(config, base, list(row.set), config.seeds[0])
         except ConfigError as exc:
             raise ConfigError(f"{path}: rows[{i}] ({row.name}): {exc}") from None
     for i, world in enumerate(config.eval.worlds):
@@ -108,6 +112,14 @@ def load_sweep(path: Path) -> SweepConfig:
         except ConfigError as exc:
             raise ConfigError(f"{path}: eval.worlds[{i}]: {exc}") from None
     return config
+
+
+def _load_trial_config(config: SweepConfig, base: Path, overrides: list[str], seed: int):
+    """A trial's RunConfig (kind train) or DistillConfig (kind distill)."""
+    from ..config.schema import load_run_config
+    from ..rl.distill import load_distill_config
+
+    return (load_distill_config if config.kind == "distill" else load_run_config)(base, overrides, seed)
 
 
 def trials(config: SweepConfig) -> list[Trial]:
@@ -142,13 +154,27 @@ def run_trial(config: SweepConfig, trial: Trial, out: str) -> dict:
 
 
 def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
-    from ..config.schema import load_run_config
-    from ..rl import train as training
     from ..rl.checkpoint import load_policy
     from .evaluate import LearnedController, eval_spec, evaluate, summarize
 
     run_dir = folder / "run"
     workers = max(1, int(config.cpus_per_trial))
+    record, policy_file = (_distill if config.kind == "distill" else _train)(config, trial, run_dir, workers)
+    policy, run_config, _ = load_policy(policy_file)
+    evals = {}
+    for world in config.eval.worlds:
+        spec = eval_spec(run_config, world, config.eval.time_limit_s)
+        results, timing = evaluate(spec, LearnedController(policy), config.eval.episodes, _eval_seed(world))
+        report = summarize(results, {"world": world, **timing})
+        evals[world] = {k: report[k] for k in ("success_rate", "success_ci95", "collision_rate", "timeout_rate")}
+    return {**record, "eval": evals}
+
+
+def _train(config: SweepConfig, trial: Trial, run_dir: Path, workers: int) -> tuple[dict, Path]:
+    """Train (or resume, or skip when trained) the trial's run; its record and the checkpoint to evaluate."""
+    from ..config.schema import load_run_config
+    from ..rl import train as training
+
     summary_file = run_dir / "summary.json"
     trained = summary_file.exists() and _complete(json.loads(summary_file.read_text()))
     resumed = False
@@ -160,16 +186,28 @@ def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
             run_config = load_run_config(Path(config.curriculum), [*trial.overrides, f"ppo.workers={workers}"], trial.seed)
             training.start(run_config, run_dir, config.max_steps, True, lambda r: None)
     summary = json.loads(summary_file.read_text())
-    policy, run_config, _ = load_policy(run_dir / "checkpoints" / f"{config.eval.checkpoint}.pt")
-    evals = {}
-    for world in config.eval.worlds:
-        spec = eval_spec(run_config, world, config.eval.time_limit_s)
-        results, timing = evaluate(spec, LearnedController(policy), config.eval.episodes, _eval_seed(world))
-        report = summarize(results, {"world": world, **timing})
-        evals[world] = {k: report[k] for k in ("success_rate", "success_ci95", "collision_rate", "timeout_rate")}
-    return {"resumed": resumed, "steps": summary["steps"], "episodes": summary["episodes"],
-            "converged_stages": sum(bool(s.get("converged")) for s in summary["stages"]),
-            "stages": len(run_config.stages), "eval": evals}
+    stages = load_run_config(Path(config.curriculum), list(trial.overrides), trial.seed).stages
+    record = {"resumed": resumed, "steps": summary["steps"], "episodes": summary["episodes"],
+              "converged_stages": sum(bool(s.get("converged")) for s in summary["stages"]), "stages": len(stages)}
+    return record, run_dir / "checkpoints" / f"{config.eval.checkpoint}.pt"
+
+
+def _distill(config: SweepConfig, trial: Trial, run_dir: Path, workers: int) -> tuple[dict, Path]:
+    """Distil (or resume, or skip when done) the trial's student; its record and the student to evaluate
+    (student.pt, the best round on validation; latest.pt with eval.checkpoint: latest)."""
+    from ..rl.distill import distill, load_distill_config, resume_distill
+
+    summary_file = run_dir / "summary.json"
+    resumed = not summary_file.exists() and (run_dir / "config.yaml").exists()
+    if resumed:
+        resume_distill(run_dir, lambda r: None)
+    elif not summary_file.exists():
+        distill_config = load_distill_config(Path(config.curriculum), [*trial.overrides, f"workers={workers}"], trial.seed)
+        distill(distill_config, run_dir, True, lambda r: None)
+    rounds = json.loads(summary_file.read_text())["rounds"]
+    record = {"resumed": resumed, "steps": rounds[-1]["frames"], "episodes": sum(r["episodes"] for r in rounds),
+              "best_round": max(rounds, key=lambda r: r["val_success"])["round"]}
+    return record, run_dir / ("latest.pt" if config.eval.checkpoint == "latest" else "student.pt")
 
 
 def _complete(summary: dict) -> bool:
@@ -265,7 +303,8 @@ def aggregate_records(config: SweepConfig, records: dict[str, dict]) -> dict:
         if done:
             mean, lo, hi = _interval([float(r["episodes"]) for r in done])
             entry["episodes"] = {"mean": mean, "ci95": [lo, hi]}
-            entry["converged"] = f"{sum(r['converged_stages'] == r['stages'] for r in done)}/{len(done)}"
+            if config.kind == "train":  # a distillation runs all its rounds: nothing converges
+                entry["converged"] = f"{sum(r['converged_stages'] == r['stages'] for r in done)}/{len(done)}"
         rows.append(entry)
     return {"curriculum": config.curriculum, "seeds": list(config.seeds), "max_steps": config.max_steps,
             "eval": {"worlds": list(config.eval.worlds), "episodes": config.eval.episodes,

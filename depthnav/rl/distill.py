@@ -34,7 +34,7 @@ from ..config.schema import (CameraConfig, GeneratorConfig, NetworkConfig, Obser
 from ..errors import CheckpointError, ConfigError, RunDirError
 from ..envs.spec import EnvSpec
 from .policy import ActorCritic
-from ..config.strictyaml import build, check, load_yaml, to_dict
+from ..config.strictyaml import apply_overrides, build, check, load_yaml, to_dict
 
 
 @dataclass(frozen=True)
@@ -83,12 +83,19 @@ class DistillConfig:
                          preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps))
 
 
-def load_distill_config(path: Path) -> DistillConfig:
+def load_distill_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> DistillConfig:
+    """A distillation file, strictly, with --set KEY=VALUE overrides (as a sweep row gives) and the seed."""
     from ..data import shipped
     from ..sim.worldgen import check_world
 
     path = shipped(path, "curricula")
-    config = build(DistillConfig, load_yaml(path), path)
+    data = load_yaml(path)
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping at the top level")
+    apply_overrides(data, overrides or [], str(path))
+    config = build(DistillConfig, data, path)
+    if seed is not None:
+        config = replace(config, seed=seed)
     if config.teacher != EXPERT:
         config = replace(config, teacher=str(shipped(Path(config.teacher), "checkpoints")))
     for i, world in enumerate(config.worlds):
