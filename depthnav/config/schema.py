@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Literal, Optional
 
 from ..errors import ConfigError
-from .strictyaml import apply_overrides, build, check, load_yaml
+from .strictyaml import check, load_with_overrides
 
 FAMILIES = ("loop", "route", "rooms", "hall")  # procedural world layouts (worldgen.py)
 V_MAX = 0.22  # TurtleBot3 Burger limits (m/s, rad/s): the robot cannot go beyond these
@@ -368,13 +368,7 @@ def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | 
     from ..sim.worlds import resolve_world
 
     path = shipped(path, "curricula")
-    data = load_yaml(path)
-    if data is None:
-        data = {}
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping at the top level")
-    apply_overrides(data, overrides or [], str(path))
-    config = build(RunConfig, data, path)
+    config = load_with_overrides(RunConfig, path, overrides or [])
     if seed is not None:
         config = replace(config, seed=seed)
     for i, stage in enumerate(config.stages):

@@ -213,6 +213,17 @@ def apply_overrides(data: dict, items: list[str], source: str, sections: tuple[s
         set_path(data, key, parse_scalar(value), source)
 
 
+def load_with_overrides(cls: type[T], path: Path, overrides: list[str]) -> T:
+    """A YAML file of dataclass cls (empty is all defaults), with --set KEY=VALUE overrides applied first."""
+    data = load_yaml(path)
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected a mapping at the top level")
+    apply_overrides(data, overrides, str(path))
+    return build(cls, data, path)
+
+
 def to_dict(obj: Any) -> Any:
     """A dataclass tree as plain YAML-able data (tuples become lists)."""
     if dataclasses.is_dataclass(obj):

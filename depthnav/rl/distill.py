@@ -34,7 +34,7 @@ from ..config.schema import (CameraConfig, GeneratorConfig, NetworkConfig, Obser
 from ..errors import CheckpointError, ConfigError, RunDirError
 from ..envs.spec import EnvSpec
 from .policy import ActorCritic
-from ..config.strictyaml import apply_overrides, build, check, load_yaml, to_dict
+from ..config.strictyaml import build, check, load_with_overrides, load_yaml, to_dict
 
 
 @dataclass(frozen=True)
@@ -89,11 +89,7 @@ def load_distill_config(path: Path, overrides: list[str] | None = None, seed: in
     from ..sim.worldgen import check_world
 
     path = shipped(path, "curricula")
-    data = load_yaml(path)
-    if not isinstance(data, dict):
-        raise ConfigError(f"{path}: expected a mapping at the top level")
-    apply_overrides(data, overrides or [], str(path))
-    config = build(DistillConfig, data, path)
+    config = load_with_overrides(DistillConfig, path, overrides or [])
     if seed is not None:
         config = replace(config, seed=seed)
     if config.teacher != EXPERT:
