@@ -123,7 +123,8 @@ def _load_trial_config(config: SweepConfig, base: Path, overrides: list[str], se
 
 
 def trials(config: SweepConfig) -> list[Trial]:
-    return [Trial(row.name, seed, row.set) for row in config.rows for seed in config.seeds]
+    """Seed-major: every row's first seed comes first, so a sweep stopped early still has a whole table."""
+    return [Trial(row.name, seed, row.set) for seed in config.seeds for row in config.rows]
 
 
 def trial_dir(out: Path, trial: Trial) -> Path:
@@ -164,7 +165,7 @@ def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
     evals = {}
     for world in config.eval.worlds:
         spec = eval_spec(run_config, world, config.eval.time_limit_s)
-        results, timing = evaluate(spec, LearnedController(policy), config.eval.episodes, _eval_seed(world))
+        results, timing = evaluate(spec, LearnedController(policy), config.eval.episodes, _eval_seed(world), workers=workers)
         report = summarize(results, {"world": world, **timing})
         evals[world] = {k: report[k] for k in ("success_rate", "success_ci95", "collision_rate", "timeout_rate")}
     return {**record, "eval": evals}
