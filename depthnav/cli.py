@@ -295,7 +295,7 @@ def sweep(
     out = out or Path("sweeps") / sweep_file.stem
 
     def report(c: dict) -> None:
-        line = f"trials: {c['done']} done, {c['running']} running, {c['failed']} failed of {c['total']}"
+        line = f"trials: {c['done']} done, {c['running']} running, {c.get('queued', 0)} queued, {c['failed']} failed of {c['total']}"
         if c.get("last"):
             line += f"  (last: {c['last']} {c['last_status']}{': ' + c['error'] if c.get('error') else ''})"
         console.print(line, highlight=False)

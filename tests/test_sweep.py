@@ -68,6 +68,8 @@ def test_local_sweep_runs_every_trial_then_reruns_nothing(tmp_path):
     proc = sweep_cli(str(path), "--out", str(tmp_path / "out"), cwd=tmp_path)
     output, _ = proc.communicate(timeout=600)
     assert proc.returncode == 0, output
+    # progress counts trials that started, not tasks submitted: 2 CPUs run at most 2 one-CPU trials at a time
+    assert "queued" in output and "3 running" not in output and "4 running" not in output, output
     done = records(tmp_path / "out")
     assert sorted(done) == ["full/seed0", "full/seed1", "no_inpaint/seed0", "no_inpaint/seed1"]
     assert all(r["status"] == "done" and 0 <= r["eval"]["maze"]["success_rate"] <= 1 for r in done.values())

@@ -254,11 +254,17 @@ def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callabl
             ray.init(include_dashboard=False, log_to_driver=False)
         try:
             task = ray.remote(num_cpus=config.cpus_per_trial, max_retries=0)(run_trial)
+            started = time.time()
             pending = {task.remote(config, t, str(out.resolve())): t for t in todo}
-            counts["running"] = len(pending)
-            progress(dict(counts))
             while pending:
-                ready, _ = ray.wait(list(pending), num_returns=1)
+                # running: a pending trial that wrote started.json in this sweep; the rest wait for CPUs
+                running = sum(_started_since(trial_dir(out, t), started) for t in pending.values())
+                if (running, len(pending) - running) != (counts["running"], counts.get("queued")):
+                    counts.update(running=running, queued=len(pending) - running)
+                    progress(dict(counts))
+                ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
+                if not ready:
+                    continue
                 trial = pending.pop(ready[0])
                 try:
                     record = ray.get(ready[0])
@@ -266,7 +272,8 @@ def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callabl
                     record = {"row": trial.row, "seed": trial.seed, "status": "failed",
                               "error": f"{type(exc).__name__}: {exc}".splitlines()[0]}
                 records[trial.key] = record
-                counts["running"] = len(pending)
+                counts["running"] = sum(_started_since(trial_dir(out, t), started) for t in pending.values())
+                counts["queued"] = len(pending) - counts["running"]
                 counts["done" if record["status"] == "done" else "failed"] += 1
                 progress({**counts, "last": trial.key, "last_status": record["status"], "error": record.get("error")})
         finally:
@@ -274,6 +281,14 @@ def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callabl
     aggregate = aggregate_records(config, records)
     write_reports(aggregate, out)
     return aggregate
+
+
+def _started_since(folder: Path, since: float) -> bool:
+    stamp = folder / "started.json"
+    try:
+        return stamp.stat().st_mtime >= since
+    except FileNotFoundError:
+        return False
 
 
 def _interval(values: list[float]) -> tuple[float, float, float]:
