@@ -1,4 +1,5 @@
-"""depthnav sweep: a grid of settings x seeds, each trial an ordinary resumable `train` run plus its `eval`, on Ray.
+"""depthnav sweep: a grid of settings x seeds, each trial an ordinary resumable `train` run (or, with
+`kind: distill`, a `distill` run) plus its `eval`, on Ray.
 
 Why Ray core (tasks) and not Ray Tune: a trial here is already a complete program with its own
 checkpointing, resume and stop rules (the curriculum's), and its result is an evaluation after

@@ -9,6 +9,10 @@ and the teacher's, each scaled to [0, 1] x [-1, 1], plus a small pull of its std
 so PPO fine-tuning starts with sane exploration. After each round the student is evaluated on the
 validation split; the best round's student is `student.pt` (chosen on validation only).
 
+Each round's frames and labels are kept in the run's `data/` and its end state (student, optimizer, torch RNG,
+rows, pick) in `latest.pt`, so `depthnav resume` continues a stopped run after its last finished round, to
+the result an uninterrupted run has.
+
 The student file is an ordinary policy checkpoint (the paper's network, the depth observation), so
 `eval`, `export` and `train --init` (PPO fine-tuning) take it as they take any policy.
 """
