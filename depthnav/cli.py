@@ -287,6 +287,7 @@ def sweep(
     sweep_file: Annotated[Path, typer.Argument(help="sweep YAML: base curriculum, rows of --set overrides, seeds, eval")],
     out: Annotated[Optional[Path], typer.Option(help="output folder (default sweeps/<file>)")] = None,
     address: Annotated[Optional[str], typer.Option(help="join a Ray cluster (default RAY_ADDRESS, else a local Ray)")] = None,
+    report_only: Annotated[bool, typer.Option("--report-only", help="aggregate the finished trials, run none")] = False,
 ) -> None:
     """Seed x setting grid on Ray: each trial a resumable train run plus its eval; unfinished trials rerun."""
     from .evaluation.sweep import load_sweep, sweep as run
@@ -300,7 +301,7 @@ def sweep(
             line += f"  (last: {c['last']} {c['last_status']}{': ' + c['error'] if c.get('error') else ''})"
         console.print(line, highlight=False)
 
-    aggregate = run(config, out, address, report)
+    aggregate = run(config, out, address, report, run=not report_only)
     console.print((out / "sweep.md").read_text(), highlight=False)
     console.print(f"wrote {out}/sweep.json, sweep.md, sweep.png")
     if any(r["failed"] for r in aggregate["rows"]):

@@ -82,6 +82,11 @@ def test_local_sweep_runs_every_trial_then_reruns_nothing(tmp_path):
     output, _ = again.communicate(timeout=300)
     assert again.returncode == 0 and "4 done, 0 running" in output, output
     assert stamps == {k: (tmp_path / "out" / k / "trial.json").stat().st_mtime_ns for k in done}
+    # --report-only aggregates what is finished and runs nothing
+    (tmp_path / "out" / "no_inpaint" / "seed1" / "trial.json").unlink()
+    result = runner.invoke(app, ["sweep", str(path), "--out", str(tmp_path / "out"), "--report-only"])
+    assert result.exit_code == 0 and "3 done" in result.output and "| no_inpaint | 1 |" in result.output, result.output
+    assert not (tmp_path / "out" / "no_inpaint" / "seed1" / "trial.json").exists()
 
 
 def test_a_distill_sweep_trains_and_evaluates_a_student_per_row(tmp_path):

@@ -237,8 +237,10 @@ def _write_json(path: Path, data: dict) -> None:
 
 
 # -- the sweep --------------------------------------------------------------------------------------------
-def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callable[[dict], None]) -> dict:
-    """Run every unfinished trial as a Ray task; aggregate every finished one. Returns the aggregate."""
+def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callable[[dict], None],
+          run: bool = True) -> dict:
+    """Run every unfinished trial as a Ray task (none with run=False: a report of a sweep under way or
+    stopped); aggregate every finished one. Returns the aggregate."""
     import ray
 
     out.mkdir(parents=True, exist_ok=True)
@@ -247,7 +249,7 @@ def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callabl
                for t in trials(config) if t not in todo}
     counts = {"done": len(records), "running": 0, "failed": 0, "total": len(trials(config))}
     progress(dict(counts))
-    if todo:
+    if todo and run:
         address = address or os.environ.get("RAY_ADDRESS")
         if address:
             ray.init(address=address, log_to_driver=False)
