@@ -346,7 +346,8 @@ def write_reports(aggregate: dict, out: Path) -> None:
         cells = []
         for w in worlds:
             s = r["success"].get(w)
-            cells.append("n/a" if s is None else f"{s['mean']:.0%} ({s['ci95'][0]:.0%}-{s['ci95'][1]:.0%})")
+            cells.append("n/a" if s is None else f"{s['mean']:.0%} (1 seed)" if len(s["per_seed"]) < 2
+                         else f"{s['mean']:.0%} ({s['ci95'][0]:.0%}-{s['ci95'][1]:.0%})")
         episodes = "n/a" if r.get("episodes") is None else f"{r['episodes']['mean']:.0f}"
         lines.append(f"| {r['row']} | {len(r['seeds_done'])} | {' | '.join(cells)} | {episodes} | "
                      f"{r.get('converged', 'n/a')} |")
