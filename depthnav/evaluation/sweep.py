@@ -259,11 +259,16 @@ def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callabl
             task = ray.remote(num_cpus=config.cpus_per_trial, max_retries=0)(run_trial)
             started = time.time()
             pending = {task.remote(config, t, str(out.resolve())): t for t in todo}
+
+            def count_pending() -> None:
+                """running: a pending trial that wrote started.json in this sweep; the rest wait for CPUs."""
+                counts["running"] = sum(_started_since(trial_dir(out, t), started) for t in pending.values())
+                counts["queued"] = len(pending) - counts["running"]
+
             while pending:
-                # running: a pending trial that wrote started.json in this sweep; the rest wait for CPUs
-                running = sum(_started_since(trial_dir(out, t), started) for t in pending.values())
-                if (running, len(pending) - running) != (counts["running"], counts.get("queued")):
-                    counts.update(running=running, queued=len(pending) - running)
+                before = (counts["running"], counts.get("queued"))
+                count_pending()
+                if (counts["running"], counts["queued"]) != before:
                     progress(dict(counts))
                 ready, _ = ray.wait(list(pending), num_returns=1, timeout=5.0)
                 if not ready:
@@ -275,8 +280,7 @@ def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callabl
                     record = {"row": trial.row, "seed": trial.seed, "status": "failed",
                               "error": f"{type(exc).__name__}: {exc}".splitlines()[0]}
                 records[trial.key] = record
-                counts["running"] = sum(_started_since(trial_dir(out, t), started) for t in pending.values())
-                counts["queued"] = len(pending) - counts["running"]
+                count_pending()
                 counts["done" if record["status"] == "done" else "failed"] += 1
                 progress({**counts, "last": trial.key, "last_status": record["status"], "error": record.get("error")})
         finally:

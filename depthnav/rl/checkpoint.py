@@ -16,7 +16,7 @@ import random
 import signal
 import threading
 from pathlib import Path
-from typing import Any
+from typing import Any, BinaryIO, Callable
 
 import numpy as np
 import torch
@@ -63,11 +63,16 @@ def save(path: Path, payload: dict[str, Any]) -> None:
     """
     payload = {"schema": SCHEMA, "version": VERSION,
                "versions": {"depthnav": __version__, "torch": str(torch.__version__)}, **payload}
+    atomic_write(path, lambda f: torch.save(payload, f))
+
+
+def atomic_write(path: Path, write: Callable[[BinaryIO], None]) -> None:
+    """`write(file)` into a temp file in the same folder, fsync, os.replace, with Ctrl-C held back meanwhile."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     with _ctrl_c_deferred():
         with open(tmp, "wb") as f:
-            torch.save(payload, f)
+            write(f)
             f.flush()
             os.fsync(f.fileno())
         os.replace(tmp, path)

@@ -22,7 +22,6 @@ from __future__ import annotations
 import csv
 import json
 import multiprocessing as mp
-import os
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -333,15 +332,8 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
 
 
 def _save_round(run_dir: Path, rnd: int, obs: np.ndarray, actions: np.ndarray) -> None:
-    """One round's frames and labels, written atomically (a temp file, fsync, os.replace)."""
-    path = run_dir / "data" / f"round{rnd}.npz"
-    path.parent.mkdir(exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        np.savez(f, obs=obs, actions=actions)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    """One round's frames and labels, written atomically as checkpoints are."""
+    ckpt.atomic_write(run_dir / "data" / f"round{rnd}.npz", lambda f: np.savez(f, obs=obs, actions=actions))
 
 
 def _load_round(run_dir: Path, rnd: int) -> tuple[np.ndarray, np.ndarray]:
