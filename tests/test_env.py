@@ -247,6 +247,23 @@ def test_wall_follow_reward_pays_driving_at_the_set_distance_from_a_wall(tmp_pat
     env.close()
 
 
+def test_wall_follow_towards_goal_pays_only_facing_down_the_shortest_path(tmp_path):
+    from depthnav.config.schema import TaskConfig
+
+    def paid(yaw: float, towards: bool) -> float:
+        task = TaskConfig(wall_follow_reward=1.0, progress_reward=10.0, wall_follow_towards_goal=towards)
+        env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=task)
+        env.reset(seed=0, options={"pose": (1.0, 0.65, yaw)})  # 0.4 m off the south wall; the goal cells east
+        pay = env.step(np.array([0.22, 0.0], np.float32))[4]["reward_terms"].get("wall_follow", 0.0)
+        env.close()
+        return pay
+
+    assert paid(0.0, True) == pytest.approx(1.0, abs=0.15)  # east, towards the goal: paid as before
+    assert paid(math.pi, False) == pytest.approx(1.0, abs=0.15)  # west along the same wall: paid without the gate
+    assert paid(math.pi, True) == 0.0  # and not with it
+    assert paid(0.5 * math.pi + 0.3, True) == 0.0  # north-north-west: more than 90 deg off the way to the goal
+
+
 def test_clearance_penalty_grows_as_the_robot_nears_a_wall(tmp_path):
     from depthnav.config.schema import TaskConfig
     from depthnav.sim.robot import RADIUS_M

@@ -154,6 +154,11 @@ class TaskConfig:
     # (the hand rule), such as a hall's east strip 0.6 m deep that a policy keeping a metre from walls never enters.
     wall_follow_reward: float = 0.0
     wall_follow_m: float = 0.4
+    # Pay wall following only while the robot faces down the shortest-path distance to the goal (within 90 deg of
+    # its steepest descent; needs progress_reward). Unconditioned, the pay (1.0 at full speed) cancels most of the
+    # progress term's cost of driving back (-1.1), and teacher-wall's timeouts are shuttles along a wall between
+    # two U-turns.
+    wall_follow_towards_goal: bool = False
 
     def __post_init__(self) -> None:
         check(self.motion_reward >= 0, "motion_reward", f"must be >= 0, got {self.motion_reward}")
@@ -161,6 +166,8 @@ class TaskConfig:
         check(self.clearance_m > 0, "clearance_m", f"must be > 0, got {self.clearance_m}")
         check(self.wall_follow_reward >= 0, "wall_follow_reward", f"must be >= 0, got {self.wall_follow_reward}")
         check(self.wall_follow_m > 0, "wall_follow_m", f"must be > 0, got {self.wall_follow_m}")
+        check(not self.wall_follow_towards_goal or self.progress_reward > 0, "wall_follow_towards_goal",
+              "needs progress_reward > 0 (the shortest-path distance it reads)")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
         check(self.goal_reward >= 0, "goal_reward", f"must be >= 0, got {self.goal_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")

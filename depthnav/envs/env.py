@@ -226,7 +226,8 @@ class DepthNavEnv(gym.Env):
             terminated, truncated = True, False
         if self.task.clearance_penalty > 0 and not collision:
             terms["clearance"] = -self.task.clearance_penalty * max(0.0, 1.0 - self._gap_m() / self.task.clearance_m)
-        if self.task.wall_follow_reward > 0 and not collision:
+        if self.task.wall_follow_reward > 0 and not collision and (
+                not self.task.wall_follow_towards_goal or self._facing_goal_way()):
             off = abs(self._map_value(self._wall_distance) - self.task.wall_follow_m) / (0.5 * self.task.wall_follow_m)
             terms["wall_follow"] = self.task.wall_follow_reward * v / self.task.v_max * max(0.0, 1.0 - off)
         return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
@@ -299,6 +300,20 @@ class DepthNavEnv(gym.Env):
         inside = 0 <= r < grid.shape[0] and 0 <= c < grid.shape[1]
         d = float(grid[r, c]) if inside else math.inf
         return d if math.isfinite(d) else fallback
+
+    def _facing_goal_way(self) -> bool:
+        """True when the heading is within 90 deg of the steepest descent of the shortest-path distance to the goal
+        (towards the lowest of the 8 neighbouring cells)."""
+        grid, res = self._goal_distance
+        r, c = int(self.robot.pose.y / res), int(self.robot.pose.x / res)
+        best, step = math.inf, (0, 0)
+        for dr in (-1, 0, 1):
+            for dc in (-1, 0, 1):
+                rr, cc = r + dr, c + dc
+                if (dr or dc) and 0 <= rr < grid.shape[0] and 0 <= cc < grid.shape[1] and grid[rr, cc] < best:
+                    best, step = float(grid[rr, cc]), (dr, dc)
+        yaw = self.robot.pose.yaw
+        return math.isfinite(best) and step[1] * math.cos(yaw) + step[0] * math.sin(yaw) > 0
 
     def _reward_maps(self) -> None:
         """The privileged terms' maps of this episode's obstacle layout (after it is placed or restored)."""
