@@ -423,6 +423,8 @@ def _print_bench(r: dict) -> None:
     for key, label in (("torch_eager_ms", "torch eager"), ("onnxruntime_ms", "ONNX Runtime"), ("onnxruntime_int8_ms", "ONNX int8")):
         table.add_row(f"{label} p50 / p99 (ms)", f"{ours[key]['p50']:.4f} / {ours[key]['p99']:.4f}",
                       f"{res[key]['p50']:.3f} / {res[key]['p99']:.3f}", f"{r['speedup_vs_resnet18'][key]:.1f}x")
+    table.add_row("distillation fit, samples/s (batch 256)", f"{ours['fit_samples_per_s']:,.0f}",
+                  f"{res['fit_samples_per_s']:,.0f}", f"{ours['fit_samples_per_s'] / res['fit_samples_per_s']:.0f}x")
     d = r["deploy"]
     table.add_row("deploy process peak RSS", f"{d['peak_rss_mb']:.0f} MB", "", "")
     table.add_row("deploy 640x360 frame p50 / p99", f"{d['frame_640x360_ms']['p50']:.3f} / {d['frame_640x360_ms']['p99']:.3f} ms", "", "")

@@ -24,6 +24,7 @@ def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
         assert m["parameters"] > 0 and m["onnx_file_mb"] > 0
         for key in ("torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms"):
             assert m[key]["p50"] > 0
+        assert m["fit_samples_per_s"] > 0
     # FLOPs counted by hand, 2 per multiply-add: conv1 8@5x5 over 14x32 outputs, conv2 16@3x3x8 over 7x16,
     # FC 384->512, 512->256, head 256->4
     assert r["policy"]["flops"] == 2 * (8 * 25 * 14 * 32 + 16 * 8 * 9 * 7 * 16 + 384 * 512 + 512 * 256 + 256 * 4)

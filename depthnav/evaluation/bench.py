@@ -45,8 +45,27 @@ def count_flops(model: torch.nn.Module, shape: tuple[int, ...]) -> int:
     return int(counter.get_total_flops())
 
 
+def fit_samples_per_s(model: torch.nn.Module, shape: tuple[int, ...], steps: int, batch: int = 256) -> float:
+    """Training throughput as distillation fits a student: Adam steps of action regression on batches of the
+    distillation's size (median step time), on a copy so the measured model keeps its weights."""
+    import copy
+
+    model = copy.deepcopy(model).train()
+    optimizer = torch.optim.Adam(model.parameters(), lr=1e-3)
+    x, target = torch.randn(batch, *shape), torch.zeros(batch, 2)
+
+    def step() -> None:
+        loss = (model(x) - target).pow(2).sum(-1).mean()
+        optimizer.zero_grad(set_to_none=True)
+        loss.backward()
+        optimizer.step()
+
+    return batch / (latency_ms(step, steps, warmup=2)["p50"] / 1e3)
+
+
 def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], folder: Path, calls: int) -> dict[str, Any]:
-    """Parameters, FLOPs, ONNX file size and batch-1 latency (torch eager, ONNX Runtime fp32 and int8)."""
+    """Parameters, FLOPs, ONNX file size, batch-1 latency (torch eager, ONNX Runtime fp32 and int8) and the
+    distillation fit's samples/s."""
     from ..runtime.deploy import session
     from ..rl.export import export_onnx, quantize
 
@@ -68,6 +87,7 @@ def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], fol
         "torch_eager_ms": eager,
         "onnxruntime_ms": latency_ms(lambda: fp32.run(None, feed), calls),
         "onnxruntime_int8_ms": latency_ms(lambda: int8.run(None, feed), calls),
+        "fit_samples_per_s": fit_samples_per_s(model, shape, max(5, calls // 100)),
     }
 
 
