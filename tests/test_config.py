@@ -54,6 +54,7 @@ def test_set_overrides_any_key(tmp_path):
     (GOOD + "task: {v_max: 0.5}\n", "task.v_max: must be in (0, 0.22] m/s"),
     (GOOD + "task: {wall_follow_m: 0}\n", "task.wall_follow_m: must be > 0, got 0"),
     (GOOD + "task: {wall_follow_towards_goal: true}\n", "task.wall_follow_towards_goal: needs progress_reward > 0"),
+    (GOOD + "task: {step_penalty: -1}\n", "task.step_penalty: must be >= 0, got -1"),
     ("stages:\n  - {name: a, world: corridr, max_steps: 10}\n", "stages[0].world: no world named 'corridr' (known: corridor, maze, unseen)"),
     ("stages:\n  - {name: a, world: maze}\n", "stages[0].max_steps: a stage needs max_episodes or max_steps"),
 ])

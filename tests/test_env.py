@@ -264,6 +264,18 @@ def test_wall_follow_towards_goal_pays_only_facing_down_the_shortest_path(tmp_pa
     assert paid(0.5 * math.pi + 0.3, True) == 0.0  # north-north-west: more than 90 deg off the way to the goal
 
 
+def test_step_penalty_is_paid_every_step_standing_or_driving(tmp_path):
+    from depthnav.config.schema import TaskConfig
+
+    env = DepthNavEnv(str(write_world(tmp_path / "room.yaml")), task=TaskConfig(step_penalty=0.5, motion_reward=0.0))
+    env.reset(seed=0, options={"pose": (1.0, 1.0, 0.0)})
+    for v in (0.0, 0.22):
+        _, reward, _, _, info = env.step(np.array([v, 0.0], np.float32))
+        assert info["reward_terms"]["time"] == -0.5 and reward == pytest.approx(-0.5)
+    assert "time" not in DepthNavEnv(str(write_world(tmp_path / "room.yaml"))).reset(seed=0)[1]["reward_terms"]
+    env.close()
+
+
 def test_clearance_penalty_grows_as_the_robot_nears_a_wall(tmp_path):
     from depthnav.config.schema import TaskConfig
     from depthnav.sim.robot import RADIUS_M

@@ -159,6 +159,9 @@ class TaskConfig:
     # progress term's cost of driving back (-1.1), and teacher-wall's timeouts are shuttles along a wall between
     # two U-turns.
     wall_follow_towards_goal: bool = False
+    # A cost per control step (0 = off), so that waiting is not free: gated wall following made teacher-wall's
+    # shuttles between U-turns into stops in front of the same obstacles, and standing still costs nothing.
+    step_penalty: float = 0.0
 
     def __post_init__(self) -> None:
         check(self.motion_reward >= 0, "motion_reward", f"must be >= 0, got {self.motion_reward}")
@@ -168,6 +171,7 @@ class TaskConfig:
         check(self.wall_follow_m > 0, "wall_follow_m", f"must be > 0, got {self.wall_follow_m}")
         check(not self.wall_follow_towards_goal or self.progress_reward > 0, "wall_follow_towards_goal",
               "needs progress_reward > 0 (the shortest-path distance it reads)")
+        check(self.step_penalty >= 0, "step_penalty", f"must be >= 0, got {self.step_penalty}")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
         check(self.goal_reward >= 0, "goal_reward", f"must be >= 0, got {self.goal_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")

@@ -230,6 +230,8 @@ class DepthNavEnv(gym.Env):
                 not self.task.wall_follow_towards_goal or self._facing_goal_way()):
             off = abs(self._map_value(self._wall_distance) - self.task.wall_follow_m) / (0.5 * self.task.wall_follow_m)
             terms["wall_follow"] = self.task.wall_follow_reward * v / self.task.v_max * max(0.0, 1.0 - off)
+        if self.task.step_penalty > 0:
+            terms["time"] = -self.task.step_penalty
         return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
 
     # -- internals ------------------------------------------------------------------------------------
