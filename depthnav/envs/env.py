@@ -17,7 +17,8 @@ teacher's observation of the current state, for distillation.
 episode (camera.randomize) and delay commands by a step (task.action_latency_steps); task.progress_reward
 adds a privileged shortest-path progress term for a teacher, task.goal_reward a bonus that ends the episode at
 the goal, task.clearance_penalty a privileged term for coming near anything on the map, task.wall_follow_reward one for
-driving along a wall.
+driving along a wall (task.wall_follow_towards_goal: only while facing down the shortest path), task.step_penalty
+a cost per step.
 
 ``observation.history`` stacks the last observations (runtime/history.py; with ``privileged=True`` the
 teacher's stack is kept beside a depth env's own, for distillation). ``sim="fast"`` swaps PyBullet's
