@@ -208,3 +208,12 @@ def test_a_two_node_sweep_uses_both_nodes_and_survives_losing_one(tmp_path, two_
         after = records(out)
         assert any(r["resumed"] for k, r in after.items() if k not in finished_before), after
     assert len(after) == 4, output
+
+
+def test_a_rate_interval_stays_between_0_and_1():
+    from depthnav.evaluation.sweep import _interval
+
+    mean, lo, hi = _interval([1.0, 0.54], high=1.0)  # two seeds: t = 12.7 makes the raw interval -2.2..3.7
+    assert mean == pytest.approx(0.77) and lo == 0.0 and hi == 1.0
+    assert _interval([0.7, 0.74, 0.7], high=1.0)[1:] == pytest.approx(_interval([0.7, 0.74, 0.7])[1:])  # inside: as is
+    assert _interval([0.5]) == (0.5, 0.5, 0.5)

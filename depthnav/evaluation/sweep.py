@@ -298,15 +298,16 @@ def _started_since(folder: Path, since: float) -> bool:
         return False
 
 
-def _interval(values: list[float]) -> tuple[float, float, float]:
-    """Mean and 95% t-interval across seeds (a single seed: no interval)."""
+def _interval(values: list[float], high: float = math.inf) -> tuple[float, float, float]:
+    """Mean and 95% t-interval across seeds (a single seed: no interval), cut to [0, high]: with two or three
+    seeds the t-interval of a rate can reach past 0 and 1, which no rate can."""
     from scipy import stats
 
     mean = float(np.mean(values))
     if len(values) < 2:
         return mean, mean, mean
     half = float(stats.t.ppf(0.975, len(values) - 1) * np.std(values, ddof=1) / math.sqrt(len(values)))
-    return mean, mean - half, mean + half
+    return mean, max(0.0, mean - half), min(high, mean + half)
 
 
 def aggregate_records(config: SweepConfig, records: dict[str, dict]) -> dict:
@@ -321,7 +322,7 @@ def aggregate_records(config: SweepConfig, records: dict[str, dict]) -> dict:
         for world in config.eval.worlds:
             values = [r["eval"][world]["success_rate"] for r in done]
             if values:
-                mean, lo, hi = _interval(values)
+                mean, lo, hi = _interval(values, high=1.0)
                 entry["success"][world] = {"mean": mean, "ci95": [lo, hi], "per_seed": values}
         if done:
             mean, lo, hi = _interval([float(r["episodes"]) for r in done])
