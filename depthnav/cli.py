@@ -138,6 +138,8 @@ def distill(
     run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="output directory (default runs/<file>-seed<N>)")] = None,
     force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
     teacher: Annotated[Optional[Path], typer.Option(help="teacher checkpoint, or 'expert' (overrides the file's)")] = None,
+    seed: Annotated[Optional[int], typer.Option(help="distillation seed (overrides the file's)")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override a key of the file: KEY.PATH=VALUE")] = None,
 ) -> None:
     """DAgger: distil a ranges teacher (or the map expert) into the paper's depth CNN; student.pt is the best
     round on validation."""
@@ -145,7 +147,7 @@ def distill(
 
     from .rl.distill import distill as run, load_distill_config
 
-    config = load_distill_config(config_path)
+    config = load_distill_config(config_path, list(set_ or []), seed)
     if teacher is not None:
         config = replace(config, teacher=str(teacher))
     run_dir = run_dir or Path("runs") / f"{config_path.stem}-seed{config.seed}"
