@@ -56,13 +56,15 @@ def test_distill_end_to_end_writes_a_depth_student(tmp_path):
     cfg = tmp_path / "student.yaml"
     cfg.write_text(f"teacher: {teacher}\nworlds: [maze, procedural:train]\nrounds: 2\nframes_per_round: 120\n"
                    "epochs: 1\nvalidation_episodes: 2\nvalidation_time_s: 2\nnetwork: {fc1: 32, fc2: 32}\n")
-    result = runner.invoke(app, ["distill", str(cfg), "--run-dir", str(tmp_path / "run")])
+    # --seed and --set override the file, as with train
+    result = runner.invoke(app, ["distill", str(cfg), "--run-dir", str(tmp_path / "run"), "--seed", "3",
+                                 "--set", "preprocess.keep_rows=20"])
     assert result.exit_code == 0, result.output
     rows = list(csv.DictReader(open(tmp_path / "run" / "metrics.csv")))
     assert [int(r["frames"]) for r in rows] == [120, 240]  # aggregated over rounds
     assert float(rows[0]["beta"]) == 1.0 and float(rows[1]["beta"]) == 0.5
     policy, config, data = load_policy(tmp_path / "run" / "student.pt")
-    assert config.observation.kind == "depth" and policy.input_shape == (1, 27, 64)
+    assert config.observation.kind == "depth" and policy.input_shape == (1, 20, 64) and config.seed == 3
     assert (tmp_path / "run" / "distill_curve.png").read_bytes()[:4] == b"\x89PNG"
     # the student is an ordinary policy: export refuses the teacher, takes the student
     result = runner.invoke(app, ["export", "--checkpoint", str(teacher), "--out", str(tmp_path / "exp")])
@@ -160,3 +162,5 @@ def test_distill_refuses_a_depth_teacher_and_bad_files(tmp_path):
     cfg.write_text(f"teacher: {depth}\nrounds: 0\n")
     result = runner.invoke(app, ["distill", str(cfg)])
     assert result.exit_code == 2 and "rounds" in result.output
+    result = runner.invoke(app, ["distill", str(cfg), "--set", "round=2"])
+    assert result.exit_code == 2 and "round: unknown key" in result.output
