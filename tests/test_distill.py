@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -164,3 +165,23 @@ def test_distill_refuses_a_depth_teacher_and_bad_files(tmp_path):
     assert result.exit_code == 2 and "rounds" in result.output
     result = runner.invoke(app, ["distill", str(cfg), "--set", "round=2"])
     assert result.exit_code == 2 and "round: unknown key" in result.output
+
+
+def test_turn_noise_perturbs_the_driving_and_is_checked(tmp_path):
+    """DART: with turn_noise the executed turn rate drifts from the driver's, so a round visits other states
+    (the labels are still the teacher's action on each); off, collection is unchanged and deterministic."""
+    from depthnav.rl.distill import _collect, _load_teacher
+
+    teacher_path = save_policy(tmp_path / "teacher.pt", "ranges")
+    base = DistillConfig(teacher=str(teacher_path), worlds=("maze",), sim="fast", network=NetworkConfig(fc1=32, fc2=32))
+    torch.manual_seed(0)
+    student = ActorCritic(base.network, (1, 27, 64), base.task.v_max, base.task.w_max)
+    state = {"shape": (1, 27, 64), "weights": student.state_dict()}
+    payload = _load_teacher(base)
+    frames = {noise: _collect((replace(base, turn_noise=noise), payload, state, 1.0, 7, 60))[0] for noise in (0.0, 0.5)}
+    assert np.array_equal(frames[0.0], _collect((base, payload, state, 1.0, 7, 60))[0])
+    assert not np.array_equal(frames[0.0], frames[0.5])
+    cfg = tmp_path / "s.yaml"
+    cfg.write_text(f"teacher: {teacher_path}\nturn_noise: -0.1\n")
+    result = runner.invoke(app, ["distill", str(cfg)])
+    assert result.exit_code == 2 and "turn_noise" in result.output

@@ -53,6 +53,11 @@ class DistillConfig:
     batch_size: int = 256
     student_std: float = 0.3  # target std of the pre-squash Gaussians (for PPO fine-tuning)
     episode_steps: int = 1000  # cap of a collection episode
+    # DART (Laskey et al. 2017): Gaussian noise on the executed turn rate while collecting (std as a fraction of
+    # w_max, a new draw every turn_noise_hold steps), so the rounds also visit the states a drift leads to; the
+    # labels stay the teacher's action on each visited state. 0: off (the rng stream is then untouched).
+    turn_noise: float = 0.0
+    turn_noise_hold: int = 5
     validation_world: str = "procedural:validation"
     validation_episodes: int = 30
     validation_time_s: float = 180.0
@@ -71,7 +76,9 @@ class DistillConfig:
         check(self.frames_per_round >= 100, "frames_per_round", f"must be >= 100, got {self.frames_per_round}")
         check(len(self.beta) >= 1 and all(0 <= b <= 1 for b in self.beta), "beta", "must be a list of values in [0, 1]")
         check(len(self.worlds) >= 1, "worlds", "needs at least one world")
-        for name in ("epochs", "batch_size", "workers", "threads", "episode_steps", "validation_episodes"):
+        check(self.turn_noise >= 0, "turn_noise", f"must be >= 0 (a fraction of w_max), got {self.turn_noise}")
+        for name in ("epochs", "batch_size", "workers", "threads", "episode_steps", "validation_episodes",
+                     "turn_noise_hold"):
             check(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
         check(self.lr > 0 and self.student_std > 0, "lr", "lr and student_std must be > 0")
         check(self.expert_behind_m >= 0, "expert_behind_m", f"must be >= 0 m, got {self.expert_behind_m}")
@@ -183,13 +190,19 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
         obs, _ = env.reset(seed=int(rng.integers(2**31)))
         teacher.reset(env)
         episode += 1
-        for _ in range(config.episode_steps):
+        drift = 0.0
+        for step in range(config.episode_steps):
             label, mine = teacher.act(env), mean_action(student, obs)
             obs_out[n], act_out[n] = obs, label
             n += 1
             use_teacher = rng.random() < beta
             stats["teacher_steps"] += int(use_teacher)
-            obs, _, terminated, truncated, info = env.step(label if use_teacher else mine)
+            action = np.array(label if use_teacher else mine, np.float64)
+            if config.turn_noise > 0:
+                if step % config.turn_noise_hold == 0:
+                    drift = rng.normal(0.0, config.turn_noise * config.task.w_max)
+                action[1] += drift  # the env clips to the velocity limits
+            obs, _, terminated, truncated, info = env.step(action)
             at_goal = teacher.ends_at_goal and env.world.in_goal(env.robot.pose.x, env.robot.pose.y)
             if terminated or truncated or at_goal or n >= frames:
                 stats["collisions"] += int(info["collision"] is not None)  # a goal_reward task also terminates
