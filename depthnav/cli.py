@@ -437,6 +437,12 @@ def _print_bench(r: dict) -> None:
             f"{k.removesuffix('_steps_per_s').replace('_', ' ')} {v:.0f}" for k, v in s.items() if k.endswith("_per_s")))
         console.print("fast backend / PyBullet direct (same run): " + ", ".join(
             f"{k.removesuffix('_fast_vs_pybullet')} {v:.1f}x" for k, v in s.items() if k.endswith("_fast_vs_pybullet")))
+        for key, parts in s.items():
+            if key.endswith("_step_ms_by_part"):
+                world = key.removesuffix("_step_ms_by_part")
+                console.print(f"{world} step by part (ms): " + "; ".join(
+                    f"{backend} " + ", ".join(f"{part} {ms:.3f}" for part, ms in p.items()) for backend, p in parts.items())
+                    + f"; ratio ceiling with the shared artefacts + pipeline: {s[world + '_ratio_ceiling_shared_code']:.1f}x")
         console.print("generated world reset (new world): " + ", ".join(
             f"{k.removeprefix('procedural_').removesuffix('_reset_ms')} {v:.1f} ms" for k, v in s.items() if k.endswith("_ms")))
     for key in ("train", "train_fast"):

@@ -7,6 +7,7 @@ import json
 from typer.testing import CliRunner
 
 from depthnav.cli import app
+from depthnav.envs.env import DepthNavEnv
 
 runner = CliRunner()
 
@@ -34,6 +35,10 @@ def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
     assert r["deploy"]["peak_rss_mb"] > 10 and r["deploy"]["heavy_modules_loaded"] == "-"
     for world in ("maze", "corridor"):
         assert r["sim"][f"{world}_direct_steps_per_s"] > r["sim"][f"{world}_native_steps_per_s"] > 0
+    for world in ("maze", "corridor", "procedural_train"):
+        parts = r["sim"][f"{world}_step_ms_by_part"]
+        assert set(parts) == {"direct", "fast"} and all(p[k] > 0 for p in parts.values() for k in p if k != "other")
+        assert r["sim"][f"{world}_ratio_ceiling_shared_code"] > 1
     assert r["sim"]["procedural_depth_reset_ms"] > 0
     assert r["sim"]["procedural_ranges_steps_per_s"] > r["sim"]["procedural_depth_steps_per_s"] > 0  # no render
     t = r["train"]
@@ -43,3 +48,20 @@ def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
 def test_bench_refuses_other_devices():
     result = runner.invoke(app, ["bench", "--device", "cuda"])
     assert result.exit_code == 2 and "only cpu" in result.output
+
+
+def test_step_parts_are_timed_on_both_backends_and_the_functions_restored():
+    from depthnav.envs import env as env_module
+    from depthnav.evaluation.bench import _drive, timed_step_parts
+    from depthnav.sim.camera import DepthCamera
+    from depthnav.sim.fastsim import FastCamera
+
+    originals = (DepthCamera.render, FastCamera.render, env_module.apply_artefacts)
+    for sim in ("pybullet", "fast"):
+        env = DepthNavEnv("maze", sim=sim)
+        env.reset(seed=0)
+        with timed_step_parts() as totals:
+            seconds = _drive(env, 20)
+        env.close()
+        assert all(t > 0 for t in totals.values()) and sum(totals.values()) < seconds
+    assert (DepthCamera.render, FastCamera.render, env_module.apply_artefacts) == originals

@@ -14,9 +14,10 @@ import subprocess
 import sys
 import tempfile
 import time
+from contextlib import contextmanager
 from dataclasses import replace
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 import torch
@@ -115,6 +116,52 @@ def deploy_figures(export_dir: Path, calls: int) -> dict[str, Any]:
             "heavy_modules_loaded": mods}
 
 
+@contextmanager
+def timed_step_parts() -> Iterator[dict[str, float]]:
+    """Seconds spent in each part of an env step while inside: the render (either backend), the sensor
+    artefacts and the preprocessing pipeline (code both backends share), and the motion with its contact
+    check. The functions are wrapped where the env looks them up and restored on exit."""
+    from ..envs import env as env_module
+    from ..runtime.preprocess import Pipeline
+    from ..sim.camera import DepthCamera
+    from ..sim.fastsim import FastCamera, FastRobot
+    from ..sim.robot import Robot
+
+    parts = {"render": [(DepthCamera, "render"), (FastCamera, "render")], "artefacts": [(env_module, "apply_artefacts")],
+             "pipeline": [(Pipeline, "__call__")], "contact": [(Robot, "drive"), (FastRobot, "drive")]}
+    totals = dict.fromkeys(parts, 0.0)
+    saved = [(owner, name, getattr(owner, name)) for targets in parts.values() for owner, name in targets]
+
+    def timed(fn: Callable, part: str) -> Callable:
+        def wrapper(*args, **kwargs):
+            t = time.perf_counter()
+            try:
+                return fn(*args, **kwargs)
+            finally:
+                totals[part] += time.perf_counter() - t
+        return wrapper
+
+    for part, targets in parts.items():
+        for owner, name in targets:
+            setattr(owner, name, timed(getattr(owner, name), part))
+    try:
+        yield totals
+    finally:
+        for owner, name, fn in saved:
+            setattr(owner, name, fn)
+
+
+def _drive(env, steps: int) -> float:
+    """Seconds for `steps` random-action steps of env (reset on every episode end)."""
+    rng = np.random.default_rng(0)
+    t = time.perf_counter()
+    for _ in range(steps):
+        action = np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32)
+        if any(env.step(action)[2:4]):
+            env.reset()
+    return time.perf_counter() - t
+
+
 def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze", "corridor", "procedural:train")
                 ) -> dict[str, Any]:
     """Env steps/s (contact + render + pipeline, resets included) on one core, per world, render path and
@@ -135,17 +182,23 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
             env.reset(seed=0)
         for _ in range(3):
             for key, (env, n) in runs.items():
-                rng = np.random.default_rng(0)
-                t = time.perf_counter()
-                for _ in range(n):
-                    action = np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32)
-                    if any(env.step(action)[2:4]):
-                        env.reset()
-                rates[key].append(n / (time.perf_counter() - t))
+                rates[key].append(n / _drive(env, n))
+        parts: dict[str, dict[str, float]] = {}
+        for key in ("direct", "fast"):  # a fourth turn, timed by part (the wrappers cost ~1 us a call)
+            env, n = runs[key]
+            with timed_step_parts() as totals:
+                seconds = _drive(env, n)
+            parts[key] = {part: t / n * 1e3 for part, t in totals.items()}
+            parts[key]["other"] = seconds / n * 1e3 - sum(parts[key].values())
         for key, (env, _) in runs.items():
             env.close()
             result[f"{name}_{key}_steps_per_s"] = float(np.median(rates[key]))
         result[f"{name}_fast_vs_pybullet"] = result[f"{name}_fast_steps_per_s"] / result[f"{name}_direct_steps_per_s"]
+        result[f"{name}_step_ms_by_part"] = parts
+        # Amdahl: were the fast backend's own parts (render, contact, the rest) free, a step would still cost the
+        # shared artefacts and pipeline, so the fast/PyBullet ratio cannot pass this with the shared code unchanged
+        shared = parts["fast"]["artefacts"] + parts["fast"]["pipeline"]
+        result[f"{name}_ratio_ceiling_shared_code"] = sum(parts["direct"].values()) / shared
     result.update(procedural_figures(max(3, steps // 100)))
     return result
 
