@@ -50,8 +50,9 @@ class LearnedController:
     def act(self, obs: np.ndarray, env: DepthNavEnv) -> np.ndarray:
         import torch
 
-        action = self.policy.act(torch.from_numpy(obs[None]), deterministic=not self.stochastic)[0]
-        return action[0].numpy()
+        with torch.no_grad():  # the actor alone: policy.act would also run the critic, half of a decision's cost
+            dist = self.policy.distribution(torch.from_numpy(obs[None]))
+            return self.policy.squash(dist.sample() if self.stochastic else dist.mean)[0].numpy()
 
 
 @dataclass
