@@ -216,12 +216,8 @@ def procedural_figures(resets: int) -> dict[str, Any]:
         for seed in range(resets):
             env.reset(seed=seed)
         out[f"procedural_{kind}_reset_ms"] = (time.perf_counter() - t) / resets * 1e3
-        rng, n = np.random.default_rng(0), 20 * resets
-        t = time.perf_counter()
-        for _ in range(n):
-            if any(env.step(np.array([rng.uniform(0.05, 0.22), rng.uniform(-0.5, 0.5)], np.float32))[2:4]):
-                env.reset()
-        out[f"procedural_{kind}_steps_per_s"] = n / (time.perf_counter() - t)
+        n = 20 * resets
+        out[f"procedural_{kind}_steps_per_s"] = n / _drive(env, n)
         env.close()
     return out
 
