@@ -17,7 +17,7 @@ from rich.console import Console
 from .errors import DepthnavError, TrainingDiverged, WorkerFailed
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, sweep, ssim-check, bench, export.")
+                  help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, pick, sweep, ssim-check, bench, export.")
 console = Console()
 err = Console(stderr=True, soft_wrap=True)  # one error, one line: never wrapped
 
@@ -234,6 +234,38 @@ def eval_(
         trajectories_png(world, results, plot, f"{policy} on {world}: {report['success_rate']:.0%} success of {len(results)}")
     if recorder:
         recorder.save(video)
+
+
+@app.command()
+@cli_errors
+def pick(
+    checkpoints: Annotated[list[Path], typer.Argument(help="candidate policies, e.g. the students of several seeds")],
+    out: Annotated[Path, typer.Option(help="where the best candidate is copied")],
+    world: Annotated[str, typer.Option(help="a validation or training world (held-out worlds are refused)")] = "procedural:validation",
+    episodes: Annotated[int, typer.Option(min=1, help="episodes per candidate (the same for each)")] = 60,
+    seed: Annotated[int, typer.Option(help="episode i uses seed + i")] = 0,
+    workers: Annotated[int, typer.Option(min=1, help="processes per evaluation")] = 1,
+    sim: Annotated[str, typer.Option(help="pybullet (the reference) | fast")] = "pybullet",
+    time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
+    json_path: Annotated[Optional[Path], typer.Option("--json", help="write every candidate's report and the pick")] = None,
+) -> None:
+    """Evaluate candidates on identical validation episodes; copy the best (success, then fewest collisions) to --out."""
+    from .evaluation.pick import pick as run
+
+    if sim not in ("pybullet", "fast"):
+        raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
+    with console.status("picking ..") as status:
+        result = run(checkpoints, out, world, episodes, seed, workers, sim, time_limit,
+                     lambda path: status.update(f"evaluating {path} on {episodes} episodes of {world} ..."))
+    for r in result["candidates"]:
+        lo, hi = r["success_ci95"]
+        console.print(f"{r['checkpoint']}: success {r['success_rate']:.1%} ({lo:.1%}-{hi:.1%}), collisions "
+                      f"{r['collision_rate']:.1%}, timeouts {r['timeout_rate']:.1%}", highlight=False)
+    console.print(f"picked {result['picked']} -> {out}", highlight=False)
+    if json_path:
+        import json
+
+        json_path.write_text(json.dumps(result, indent=2))
 
 
 def _print_report(report: dict) -> None:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -189,3 +190,39 @@ def test_generated_worlds_report_outcomes_by_family():
     assert sum(sum(c.values()) for c in report["by_family"].values()) == 6
     assert set(report["by_family"]) == {r.family for r in results}
     assert ev.summarize(ev.evaluate(ev.eval_spec(None, "corridor", 1), Constant(0.1, 0.0), 1, 0)[0], {})["by_family"] == {}
+
+
+def test_pick_copies_the_best_on_validation_and_refuses_held_out_worlds(tmp_path):
+    """Two candidates on the same episodes, neither reaching the goal: one drives straight at full speed into a
+    wall, one stands still; the pick is the one with fewer collisions, copied byte for byte."""
+    import torch
+
+    from depthnav.config.schema import NetworkConfig, RunConfig, StageConfig
+    from depthnav.rl import checkpoint as ckpt
+    from depthnav.rl.policy import ActorCritic
+
+    config = RunConfig(stages=(StageConfig(name="s", world="maze", max_steps=1),), network=NetworkConfig(fc1=32, fc2=32))
+    paths = []
+    for name, v_bias in (("fast", 5.0), ("still", -5.0)):  # tanh(5): full speed ahead; tanh(-5): v = 0
+        torch.manual_seed(0)
+        policy = ActorCritic(config.network, (1, 27, 64), config.task.v_max, config.task.w_max)
+        with torch.no_grad():
+            policy.actor_head.weight.zero_()
+            policy.actor_head.bias[:2] = torch.tensor([v_bias, 0.0])
+        paths.append(tmp_path / f"{name}.pt")
+        ckpt.save(paths[-1], ckpt.policy_payload(policy, config))
+    out, report = tmp_path / "picked.pt", tmp_path / "pick.json"
+    args = ["pick", *map(str, paths), "--out", str(out), "--world", "maze", "--episodes", "2", "--time-limit", "20",
+            "--json", str(report)]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    r = json.loads(report.read_text())
+    rates = {Path(c["checkpoint"]).stem: c["collision_rate"] for c in r["candidates"]}
+    assert rates["still"] == 0.0 and rates["fast"] > 0  # straight ahead at 0.22 m/s meets a wall within 4.4 m
+    assert r["picked"] == str(paths[1]) and out.read_bytes() == paths[1].read_bytes()  # no success: fewest collisions
+    for world in ("unseen", "procedural:test"):
+        result = runner.invoke(app, ["pick", str(paths[0]), "--out", str(tmp_path / "x.pt"), "--world", world])
+        assert result.exit_code == 2 and "held-out" in result.output and not (tmp_path / "x.pt").exists()
+    (tmp_path / "bad.pt").write_bytes(b"")
+    result = runner.invoke(app, ["pick", str(paths[0]), str(tmp_path / "bad.pt"), "--out", str(tmp_path / "x.pt"), "--world", "maze"])
+    assert result.exit_code == 2 and "bad.pt" in result.output and not (tmp_path / "x.pt").exists()

@@ -1,0 +1,47 @@
+"""pick: which of several policies to ship, decided on validation episodes only.
+
+Every candidate (typically the students of several distillation seeds) drives the same seeded episodes; the
+best (highest success, then fewest collisions, then the first given) is copied to the output file. Held-out
+worlds (`unseen`, `procedural:test`) are refused: a pick made on them would tune on the figures they report.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable
+
+from ..errors import ConfigError
+from ..rl.checkpoint import atomic_write, load_policy
+from ..sim.worldgen import check_world, split_of
+from .evaluate import LearnedController, eval_spec, evaluate, summarize
+
+HELD_OUT = ("unseen", "procedural:test")
+
+
+def check_pick_world(world: str) -> None:
+    """A training or validation world; a held-out one is a ConfigError."""
+    if world in HELD_OUT or split_of(world) == "test":
+        raise ConfigError(f"--world {world}: held-out worlds are evaluated, never picked on; "
+                          "use procedural:validation (or a training world)")
+    check_world(world)
+
+
+def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: int, workers: int, sim: str,
+         time_limit_s: float, progress: Callable[[Path], None] | None = None) -> dict[str, Any]:
+    """Evaluate each checkpoint on the same episodes, copy the best to `out` atomically; the reports and the pick."""
+    check_pick_world(world)
+    if out.resolve() in {c.resolve() for c in checkpoints}:
+        raise ConfigError(f"--out {out}: is one of the candidates; pick writes a new file")
+    loaded = [(path, *load_policy(path)[:2]) for path in checkpoints]  # every file checked before any episode runs
+    reports = []
+    for path, policy, config in loaded:
+        if progress:
+            progress(path)
+        spec = eval_spec(config, world, time_limit_s, sim)
+        results, timing = evaluate(spec, LearnedController(policy), episodes, seed, workers=workers)
+        reports.append(summarize(results, {"checkpoint": str(path), "world": world, "seed": seed, "sim": sim, **timing}))
+    best = min(range(len(reports)), key=lambda i: (-reports[i]["success_rate"], reports[i]["collision_rate"], i))
+    data = checkpoints[best].read_bytes()
+    atomic_write(out, lambda f: f.write(data))
+    return {"world": world, "episodes": episodes, "seed": seed, "picked": str(checkpoints[best]), "out": str(out),
+            "candidates": reports}
