@@ -19,15 +19,25 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 # The navigating policy: the privileged ranges teacher (PPO on inverse-depth ranges with the progress and
-# wall-following terms, policy LR 1e-4; ~38 min here), then the depth student (DAgger on the fast backend,
-# near-range grayscale, 8 rounds of 40k frames; ~27 min here). Both resume if interrupted (make train again); the
-# teacher's best_validation.pt (picked over latest.pt on 60 validation episodes) is distilled.
+# wall-following terms, policy LR 1e-4; ~38 min here), then two depth students (DAgger on the fast backend,
+# near-range grayscale, 8 rounds of 40k frames, seeds 0 and 1; ~27 min each here), then the one that does better
+# on the 60 validation episodes (depthnav pick; ~3 min each) is runs/student.pt. Every part resumes if
+# interrupted (make train again); the teacher's best_validation.pt (picked over latest.pt on 60 validation
+# episodes) is distilled.
+SEEDS := 0 1
 train: $(STAMP)
-	test -f runs/teacher/summary.json && grep -q '"finished": true' runs/teacher/summary.json || \
-		{ test -d runs/teacher && $(BIN)/depthnav resume runs/teacher || $(BIN)/depthnav train curricula/teacher-wall.yaml --run-dir runs/teacher; }
-	test -f runs/student/summary.json || \
-		{ test -f runs/student/config.yaml && $(BIN)/depthnav resume runs/student || \
-		  $(BIN)/depthnav distill curricula/student-wall.yaml --run-dir runs/student --teacher runs/teacher/checkpoints/best_validation.pt --force; }
+	if ! grep -qs '"finished": true' runs/teacher/summary.json; then \
+		if test -d runs/teacher; then $(BIN)/depthnav resume runs/teacher; \
+		else $(BIN)/depthnav train curricula/teacher-wall.yaml --run-dir runs/teacher; fi \
+	fi
+	for s in $(SEEDS); do \
+		if test -f runs/student-seed$$s/summary.json; then continue; fi; \
+		if test -f runs/student-seed$$s/config.yaml; then $(BIN)/depthnav resume runs/student-seed$$s || exit 1; \
+		else $(BIN)/depthnav distill curricula/student-wall.yaml --seed $$s --run-dir runs/student-seed$$s \
+			--teacher runs/teacher/checkpoints/best_validation.pt || exit 1; fi; \
+	done
+	test -f runs/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),runs/student-seed$(s)/student.pt) \
+		--out runs/student.pt --workers 2 --json runs/pick.json
 
 # The paper's method as the paper states it (pure PPO from depth, Table 1 values): hours on 2 cores.
 train-paper: $(STAMP)
