@@ -22,7 +22,7 @@ validation_time_s: 180.0
 workers: 2
 threads: 2
 sim: fast
-seed: 0
+seed: 1
 network:
   conv1_channels: 8
   conv1_kernel: 5
@@ -90,4 +90,6 @@ task:
   clearance_m: 0.25
   wall_follow_reward: 0.0
   wall_follow_m: 0.4
+  wall_follow_towards_goal: false
+  step_penalty: 0.0
 generator: null

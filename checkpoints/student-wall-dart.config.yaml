@@ -16,13 +16,15 @@ lr: 0.001
 batch_size: 256
 student_std: 0.3
 episode_steps: 1000
+turn_noise: 0.3
+turn_noise_hold: 5
 validation_world: procedural:validation
 validation_episodes: 30
 validation_time_s: 180.0
 workers: 2
 threads: 2
 sim: fast
-seed: 1
+seed: 0
 network:
   conv1_channels: 8
   conv1_kernel: 5
