@@ -226,3 +226,19 @@ def test_pick_copies_the_best_on_validation_and_refuses_held_out_worlds(tmp_path
     (tmp_path / "bad.pt").write_bytes(b"")
     result = runner.invoke(app, ["pick", str(paths[0]), str(tmp_path / "bad.pt"), "--out", str(tmp_path / "x.pt"), "--world", "maze"])
     assert result.exit_code == 2 and "bad.pt" in result.output and not (tmp_path / "x.pt").exists()
+
+
+def test_the_learned_controller_acts_as_policy_act_without_the_critic():
+    import torch
+
+    from depthnav.config.schema import NetworkConfig
+    from depthnav.rl.policy import ActorCritic
+
+    torch.manual_seed(0)
+    policy = ActorCritic(NetworkConfig(fc1=32, fc2=32), (1, 27, 64), 0.22, 0.5)
+    obs = np.random.default_rng(0).normal(size=(1, 27, 64)).astype(np.float32)
+    for stochastic in (False, True):
+        torch.manual_seed(1)
+        expected = policy.act(torch.from_numpy(obs[None]), deterministic=not stochastic)[0][0].numpy()
+        torch.manual_seed(1)
+        assert np.array_equal(ev.LearnedController(policy, stochastic).act(obs, None), expected)
