@@ -42,6 +42,14 @@ def cli_errors(fn: Callable) -> Callable:
     return wrapper
 
 
+def _check_sim(sim: str) -> None:
+    """--sim names a simulation backend (envs/env.py SIMS)."""
+    from .envs.env import SIMS
+
+    if sim not in SIMS:
+        raise typer.BadParameter(f"expected {' or '.join(SIMS)}, got '{sim}'", param_hint="--sim")
+
+
 def _training_display():
     """Two lines, each under 80 columns: stage, steps, elapsed and ETA; then the stage's figures."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
@@ -198,8 +206,7 @@ def eval_(
 
     if policy not in ("learned", "reactive", "map", "expert"):
         raise typer.BadParameter(f"expected learned, reactive, map or expert, got '{policy}'", param_hint="--policy")
-    if sim not in ("pybullet", "fast"):
-        raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
+    _check_sim(sim)
     check_world(world)  # unknown world: a clear error before anything runs
     model, config, source = None, None, None
     if policy == "learned" or checkpoint is not None:
@@ -252,8 +259,7 @@ def pick(
     """Evaluate candidates on identical validation episodes; copy the best (success, then fewest collisions) to --out."""
     from .evaluation.pick import pick as run
 
-    if sim not in ("pybullet", "fast"):
-        raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
+    _check_sim(sim)
     with console.status("picking ..") as status:
         result = run(checkpoints, out, world, episodes, seed, workers, sim, time_limit,
                      lambda path: status.update(f"evaluating {path} on {episodes} episodes of {world} ..."))
@@ -381,8 +387,7 @@ def ssim_check(
 
     from .sim.worldgen import check_world
 
-    if sim not in ("pybullet", "fast"):
-        raise typer.BadParameter(f"expected pybullet or fast, got '{sim}'", param_hint="--sim")
+    _check_sim(sim)
     check_world(world)
     with console.status(f"rendering {frames} native frames in {world} ..."):
         report, stages = run(world, frames, seed)

@@ -48,11 +48,7 @@ class LearnedController:
         pass
 
     def act(self, obs: np.ndarray, env: DepthNavEnv) -> np.ndarray:
-        import torch
-
-        with torch.no_grad():  # the actor alone: policy.act would also run the critic, half of a decision's cost
-            dist = self.policy.distribution(torch.from_numpy(obs[None]))
-            return self.policy.squash(dist.sample() if self.stochastic else dist.mean)[0].numpy()
+        return self.policy.act_one(obs, deterministic=not self.stochastic)  # policy.act would also run the critic
 
 
 @dataclass

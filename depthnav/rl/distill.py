@@ -116,12 +116,6 @@ def normalized(actions: torch.Tensor, task: TaskConfig) -> torch.Tensor:
     return actions / torch.tensor([task.v_max, task.w_max])
 
 
-@torch.no_grad()
-def mean_action(policy: ActorCritic, obs: np.ndarray) -> np.ndarray:
-    """The deterministic (v, w) of one observation, without the critic's pass."""
-    return policy.squash(policy.distribution(torch.from_numpy(obs[None])).mean)[0].numpy()
-
-
 # -- teachers ------------------------------------------------------------------------------------------------
 EXPERT = "expert"  # the map planner's cost-to-go field (baselines.GoalFieldExpert): ground truth map, pose and goal
 
@@ -140,7 +134,7 @@ class _PolicyTeacher:
         pass
 
     def act(self, env) -> np.ndarray:
-        return mean_action(self.policy, env.privileged_obs())
+        return self.policy.act_one(env.privileged_obs())
 
 
 class _ExpertTeacher:
@@ -192,7 +186,7 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
         episode += 1
         drift = 0.0
         for step in range(config.episode_steps):
-            label, mine = teacher.act(env), mean_action(student, obs)
+            label, mine = teacher.act(env), student.act_one(obs)
             obs_out[n], act_out[n] = obs, label
             n += 1
             use_teacher = rng.random() < beta

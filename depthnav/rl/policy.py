@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import torch
 import torch.nn as nn
 import torch.nn.functional as F
@@ -112,6 +113,13 @@ class ActorCritic(nn.Module):
             critic_obs = obs
         value = None if critic_obs is None else self.value(critic_obs)
         return self.squash(u), u, dist.log_prob(u).sum(-1), value
+
+    @torch.no_grad()
+    def act_one(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        """(v, w) of one observation from the actor alone (no critic pass, which `act` makes): the squashed
+        mean, or a sample; the same actions `act` gives."""
+        dist = self.distribution(torch.from_numpy(obs[None]))
+        return self.squash(dist.mean if deterministic else dist.sample())[0].numpy()
 
     def evaluate(self, obs: torch.Tensor, u: torch.Tensor, critic_obs: torch.Tensor
                  ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
