@@ -186,6 +186,7 @@ def test_generated_worlds_report_outcomes_by_family():
     results, _ = ev.evaluate(spec, Constant(0.1, 0.0), episodes=6, seed=0)
     assert [r.family for r in results] == [generate(GeneratorConfig(), "validation", s).description.split(";")[0]
                                            for s in range(6)]
+    assert [r.world for r in results] == [f"procedural-validation-{s}" for s in range(6)]  # mined for replay_worlds
     report = ev.summarize(results, {"policy": "constant"})
     assert sum(sum(c.values()) for c in report["by_family"].values()) == 6
     assert set(report["by_family"]) == {r.family for r in results}

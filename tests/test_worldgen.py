@@ -134,6 +134,9 @@ def test_route_jogs_step_a_leg_sideways_and_leave_other_worlds_alone():
     ({"every_episodes": 0}, "every_episodes"),
     ({"jog_prob": 1.5}, "jog_prob"),
     ({"densty": 1}, "densty"),
+    ({"replay_prob": 0.5}, "replay_worlds"),
+    ({"replay_prob": 1.5, "replay_worlds": [3]}, "replay_prob"),
+    ({"replay_worlds": [-1]}, "replay_worlds"),
 ])
 def test_bad_generator_config_names_the_key(data, key):
     with pytest.raises(ConfigError, match=key):
@@ -170,6 +173,24 @@ def test_train_split_keeps_a_world_for_every_episodes_and_passes_check_env():
         warnings.simplefilter("error")
         check_env(env, skip_render_check=True)
     env.close()
+
+
+def test_replayed_train_worlds_come_from_the_list_and_prob_0_changes_nothing():
+    def names(generator: GeneratorConfig) -> list[str]:
+        env = DepthNavEnv("procedural:train", generator=generator, sim="fast")
+        out = []
+        for seed in range(8):
+            env.reset(seed=seed)
+            out.append(env.world.spec.name)
+        env.close()
+        return out
+
+    plain = names(GeneratorConfig())
+    assert names(GeneratorConfig(replay_worlds=(5, 7), replay_prob=0.0)) == plain  # the RNG stream is untouched
+    replayed = names(GeneratorConfig(replay_worlds=(5, 7), replay_prob=1.0))
+    assert set(replayed) == {"procedural-train-5", "procedural-train-7"}
+    half = names(GeneratorConfig(replay_worlds=(5,), replay_prob=0.5))
+    assert 0 < half.count("procedural-train-5") < len(half)
 
 
 def test_state_restores_the_world_and_the_episode():

@@ -312,6 +312,11 @@ class GeneratorConfig:
     dark_obstacle_rate: float = 0.1
     reflective_obstacle_rate: float = 0.05
     every_episodes: int = 1  # train split: a new world every K episodes
+    # Train split: with probability replay_prob a new world is one of these indices instead of a fresh draw (hard
+    # training worlds mined from an eval on procedural:train, whose per-episode `world` names them). 0: off, and
+    # the env's RNG stream is then untouched.
+    replay_worlds: tuple[int, ...] = ()
+    replay_prob: float = 0.0
 
     def __post_init__(self) -> None:
         check(len(self.families) >= 1, "families", f"needs at least one of {', '.join(FAMILIES)}")
@@ -328,6 +333,10 @@ class GeneratorConfig:
         check(self.dark_obstacle_rate + self.reflective_obstacle_rate <= 1, "dark_obstacle_rate",
               "dark_obstacle_rate + reflective_obstacle_rate must be <= 1")
         check(self.every_episodes >= 1, "every_episodes", f"must be >= 1, got {self.every_episodes}")
+        check(0 <= self.replay_prob <= 1, "replay_prob", f"must be in [0, 1], got {self.replay_prob}")
+        check(self.replay_prob == 0 or len(self.replay_worlds) > 0, "replay_worlds",
+              "must list at least one train-world index when replay_prob > 0")
+        check(all(0 <= i < 2**31 for i in self.replay_worlds), "replay_worlds", "indices must be in [0, 2^31)")
 
 
 @dataclass(frozen=True)

@@ -151,7 +151,8 @@ class DepthNavEnv(gym.Env):
 
     def _next_world(self, seed: int | None) -> None:
         """Procedural worlds: evaluation splits use world `seed` (identical episodes for every policy);
-        the train split draws a new world from the env's RNG every `every_episodes` episodes (and at every seeded reset)."""
+        the train split draws a new world from the env's RNG every `every_episodes` episodes (and at every seeded reset),
+        one of `replay_worlds` with probability `replay_prob`."""
         if self.split is None:
             return
         if seed is not None:
@@ -161,6 +162,8 @@ class DepthNavEnv(gym.Env):
         elif self.split == "train" and self.world_episodes % self.generator.every_episodes != 0:
             self.world_episodes += 1
             return
+        elif self.split == "train" and self.generator.replay_prob > 0 and self.np_random.random() < self.generator.replay_prob:
+            index = int(self.generator.replay_worlds[self.np_random.integers(len(self.generator.replay_worlds))])
         else:
             index = int(self.np_random.integers(2**31))
         self.world_episodes = 1

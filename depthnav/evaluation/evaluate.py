@@ -65,6 +65,7 @@ class EpisodeResult:
     spawn: tuple[float, float, float]
     trajectory: list[tuple[float, float]] = field(repr=False, default_factory=list)
     family: str | None = None  # a generated world's layout family (loop, route, rooms, hall); None if hand-written
+    world: str | None = None  # the world's name (procedural-<split>-<index> for a generated one)
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -117,7 +118,8 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
             break
     family = env.world.spec.description.split(";")[0] if env.split else None
     return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
-                         spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family)
+                         spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family,
+                         env.world.spec.name)
 
 
 def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, Any]:
