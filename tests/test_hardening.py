@@ -136,6 +136,23 @@ def test_a_worker_that_cannot_build_its_env_says_why(tmp_path):
         vec.close()
 
 
+def test_the_wheel_packages_every_checkpoint_a_curriculum_names():
+    import tomllib
+
+    from depthnav.config.strictyaml import load_yaml
+
+    repo = Path(__file__).resolve().parent.parent
+    packaged = tomllib.loads((repo / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
+    names = set(packaged["depthnav._data.checkpoints"])
+    wanted = {"student.pt", "paper.pt"}  # eval's and export's defaults
+    for path in (repo / "curricula").glob("*.yaml"):
+        teacher = load_yaml(path).get("teacher", "")
+        if str(teacher).startswith("checkpoints/"):
+            wanted.add(Path(teacher).name)
+    assert wanted <= names, f"add to pyproject.toml's package-data: {sorted(wanted - names)}"
+    assert all((repo / "checkpoints" / n).is_file() for n in names if "*" not in n)
+
+
 def test_an_installed_wheel_finds_its_worlds_curricula_and_checkpoints(tmp_path):
     import shutil
 
@@ -151,6 +168,8 @@ def test_an_installed_wheel_finds_its_worlds_curricula_and_checkpoints(tmp_path)
     build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", str(source),
                             "-w", str(wheel_dir)], capture_output=True, text=True, timeout=300)
     assert build.returncode == 0, build.stderr
+    (wheel,) = wheel_dir.glob("*.whl")
+    assert wheel.stat().st_size < 20e6  # the shipped policies and named teachers, not every experiment's checkpoint
     install = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target),
                               *map(str, wheel_dir.glob("*.whl"))], capture_output=True, text=True, timeout=300)
     assert install.returncode == 0, install.stderr
