@@ -274,6 +274,18 @@ def pick(
         json_path.write_text(json.dumps(result, indent=2))
 
 
+@app.command("hard-worlds")
+@cli_errors
+def hard_worlds(
+    report: Annotated[Path, typer.Argument(help="`depthnav eval --world procedural:train --json` report of the policy")],
+    teacher: Annotated[Optional[Path], typer.Option(help="the teacher's report on the same episodes: keep the worlds it drove")] = None,
+) -> None:
+    """Print the training worlds a policy failed in, as a list for --set generator.replay_worlds=..."""
+    from .evaluation.mine import hard_worlds as mine
+
+    print("[" + ", ".join(map(str, mine(report, teacher))) + "]")
+
+
 def _print_report(report: dict) -> None:
     from rich.table import Table
 
