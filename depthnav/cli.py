@@ -17,7 +17,7 @@ from rich.console import Console
 from .errors import DepthnavError, TrainingDiverged, WorkerFailed
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, pick, sweep, ssim-check, bench, export.")
+                  help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, pick, hard-worlds, sweep, ssim-check, bench, export.")
 console = Console()
 err = Console(stderr=True, soft_wrap=True)  # one error, one line: never wrapped
 

@@ -24,8 +24,9 @@ def read_train_report(path: Path) -> list[dict[str, Any]]:
         raise ConfigError(f"{path}: world must be procedural:train (hard worlds are mined on training worlds only)")
     episodes = report.get("per_episode")
     if not isinstance(episodes, list) or not all(isinstance(e, dict) and {"world", "outcome", "spawn"} <= e.keys()
-                                                 for e in episodes):
-        raise ConfigError(f"{path}: per_episode must list episodes with world, outcome and spawn "
+                                                 and str(e["world"]).startswith("procedural-train-")
+                                                 and str(e["world"]).rsplit("-", 1)[1].isdigit() for e in episodes):
+        raise ConfigError(f"{path}: per_episode must list episodes with world (procedural-train-<index>), outcome and spawn "
                           "(an eval report of this version)")
     return episodes
 
