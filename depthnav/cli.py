@@ -283,7 +283,7 @@ def hard_worlds(
     """Print the training worlds a policy failed in, as a list for --set generator.replay_worlds=..."""
     from .evaluation.mine import hard_worlds as mine
 
-    print("[" + ", ".join(map(str, mine(report, teacher))) + "]")
+    print("[" + ", ".join(map(str, mine(report, teacher))) + "]")  # plain print: rich would wrap it for `$(...)`
 
 
 def _print_report(report: dict) -> None:

@@ -171,7 +171,7 @@ def test_an_installed_wheel_finds_its_worlds_curricula_and_checkpoints(tmp_path)
     (wheel,) = wheel_dir.glob("*.whl")
     assert wheel.stat().st_size < 20e6  # the shipped policies and named teachers, not every experiment's checkpoint
     install = subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps", "--target", str(target),
-                              *map(str, wheel_dir.glob("*.whl"))], capture_output=True, text=True, timeout=300)
+                              str(wheel)], capture_output=True, text=True, timeout=300)
     assert install.returncode == 0, install.stderr
     env = {**__import__("os").environ, "PYTHONPATH": str(target)}
 

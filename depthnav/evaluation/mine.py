@@ -12,6 +12,12 @@ from typing import Any
 from ..errors import ConfigError
 
 
+def _train_index(name: object) -> int | None:
+    """The index of a train-split world's name (procedural-train-<index>), else None."""
+    prefix, _, index = str(name).rpartition("-")
+    return int(index) if prefix == "procedural-train" and index.isdigit() else None
+
+
 def read_train_report(path: Path) -> list[dict[str, Any]]:
     """The per-episode results of an eval report on the train split (ConfigError naming the file otherwise)."""
     try:
@@ -24,8 +30,7 @@ def read_train_report(path: Path) -> list[dict[str, Any]]:
         raise ConfigError(f"{path}: world must be procedural:train (hard worlds are mined on training worlds only)")
     episodes = report.get("per_episode")
     if not isinstance(episodes, list) or not all(isinstance(e, dict) and {"world", "outcome", "spawn"} <= e.keys()
-                                                 and str(e["world"]).startswith("procedural-train-")
-                                                 and str(e["world"]).rsplit("-", 1)[1].isdigit() for e in episodes):
+                                                 and _train_index(e["world"]) is not None for e in episodes):
         raise ConfigError(f"{path}: per_episode must list episodes with world (procedural-train-<index>), outcome and spawn "
                           "(an eval report of this version)")
     return episodes
@@ -37,6 +42,6 @@ def hard_worlds(report: Path, teacher_report: Path | None = None) -> list[int]:
     teacher = read_train_report(teacher_report) if teacher_report is not None else None
     if teacher is not None and [(e["world"], e["spawn"]) for e in teacher] != [(e["world"], e["spawn"]) for e in episodes]:
         raise ConfigError(f"{teacher_report}: not the same episodes as {report} (use the same --episodes and --seed)")
-    failed = {int(e["world"].rsplit("-", 1)[1]) for i, e in enumerate(episodes)
+    failed = {_train_index(e["world"]) for i, e in enumerate(episodes)
               if e["outcome"] != "success" and (teacher is None or teacher[i]["outcome"] == "success")}
     return sorted(failed)
