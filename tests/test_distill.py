@@ -59,13 +59,15 @@ def test_distill_end_to_end_writes_a_depth_student(tmp_path):
                    "epochs: 1\nvalidation_episodes: 2\nvalidation_time_s: 2\nnetwork: {fc1: 32, fc2: 32}\n")
     # --seed and --set override the file, as with train
     result = runner.invoke(app, ["distill", str(cfg), "--run-dir", str(tmp_path / "run"), "--seed", "3",
-                                 "--set", "preprocess.keep_rows=20"])
+                                 "--set", "preprocess.keep_rows=20", "--set", "action_planes=true"])
     assert result.exit_code == 0, result.output
     rows = list(csv.DictReader(open(tmp_path / "run" / "metrics.csv")))
     assert [int(r["frames"]) for r in rows] == [120, 240]  # aggregated over rounds
     assert float(rows[0]["beta"]) == 1.0 and float(rows[1]["beta"]) == 0.5
     policy, config, data = load_policy(tmp_path / "run" / "student.pt")
-    assert config.observation.kind == "depth" and policy.input_shape == (1, 20, 64) and config.seed == 3
+    # the previous command's two planes follow the frame (action_planes)
+    assert config.observation.kind == "depth" and policy.input_shape == (3, 20, 64) and config.seed == 3
+    assert config.observation.action_planes
     assert (tmp_path / "run" / "distill_curve.png").read_bytes()[:4] == b"\x89PNG"
     # the student is an ordinary policy: export refuses the teacher, takes the student
     result = runner.invoke(app, ["export", "--checkpoint", str(teacher), "--out", str(tmp_path / "exp")])

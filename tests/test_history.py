@@ -4,10 +4,12 @@ and the export runtime keeping the same stack as the env (parity on a history po
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from depthnav.rl import checkpoint as ckpt
-from depthnav.config.schema import ObservationConfig, RunConfig, StageConfig
+from depthnav.config.schema import ObservationConfig, RunConfig, StageConfig, TaskConfig
+from depthnav.config.strictyaml import Invalid
 from depthnav.runtime.deploy import Navigator
 from depthnav.envs.env import DepthNavEnv
 from depthnav.rl.export import export
@@ -80,3 +82,50 @@ def test_export_runtime_keeps_the_stack_the_env_built(tmp_path):
         for f, s in zip(frames, stacks):
             expected = actor(torch.from_numpy(s[None]))[0].numpy()
             assert np.allclose(nav.act(f), np.clip(expected, nav.low, nav.high), atol=1e-5)
+
+
+def test_action_planes_hold_the_executed_command_and_resume_exactly():
+    env = DepthNavEnv("maze", observation=ObservationConfig(action_planes=True), task=TaskConfig(v_max=0.2, w_max=0.5))
+    obs, _ = env.reset(seed=2)
+    assert obs.shape == (3, 27, 64) and env.observation_space.contains(obs)
+    assert not obs[1:].any()  # standing still before the first command
+    obs, *_ = env.step(np.array([0.5, -0.25], np.float32))  # v beyond v_max: the plane holds what was executed
+    assert np.all(obs[1] == 1.0) and np.all(obs[2] == -0.5) and env.observation_space.contains(obs)
+    state = env.get_state()
+    ahead = env.step(np.array([0.1, 0.4], np.float32))[0]
+    env.set_state(state)
+    assert np.array_equal(env._obs, obs)  # the observation a resumed trainer reads back
+    assert np.array_equal(env.step(np.array([0.1, 0.4], np.float32))[0], ahead)
+    env.close()
+    with pytest.raises(Invalid, match="depth input"):
+        ObservationConfig(kind="ranges", action_planes=True)
+
+
+def test_export_runtime_feeds_back_its_own_last_command(tmp_path):
+    torch.manual_seed(0)
+    config = RunConfig(stages=(StageConfig(name="a", world="maze", max_steps=1),),
+                       observation=ObservationConfig(action_planes=True))
+    policy = ActorCritic(config.network, (3, 27, 64), 0.22, 0.5)
+    with torch.no_grad():
+        policy.actor_head.weight.mul_(100)
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(policy, config))
+    contract = export(tmp_path / "p.pt", tmp_path / "out", frames=8, int8=False)
+    assert contract["action_planes"] is True and contract["model"]["input_shape"] == [1, 3, 27, 64]
+    assert contract["parity"]["passed"]
+    frames = np.load(tmp_path / "out" / "frames.npz")["frames"]
+    nav = Navigator.from_export(tmp_path / "out")
+    actor = DeterministicActor(policy).eval()
+    previous = np.zeros(2, np.float32)
+    for f in frames:
+        command = nav.act(f)
+        planes = nav.last_observation[0, 1:]
+        assert np.array_equal(planes[0], np.full((27, 64), previous[0] / np.float32(0.22), np.float32))
+        assert np.array_equal(planes[1], np.full((27, 64), previous[1] / np.float32(0.5), np.float32))
+        with torch.no_grad():
+            expected = actor(torch.from_numpy(nav.last_observation))[0].numpy()
+        assert np.allclose(command, np.clip(expected, nav.low, nav.high), atol=1e-5)
+        previous = np.array(command, np.float32)
+    assert previous.any()  # the commands fed back were not all zero
+    nav.reset()
+    nav.act(frames[0])
+    assert not nav.last_observation[0, 1:].any()  # a new run starts from standing still

@@ -201,6 +201,9 @@ class ObservationConfig:
     # temporal context (history.py): the observations of steps t, t-S, ..., t-(K-1)S stacked, newest first
     history: int = 1  # K
     history_stride: int = 1  # S, in control steps
+    # depth: two constant planes after the frames holding the previous command (v / v_max, w / w_max), the
+    # student's counterpart of the teacher's last_action (history.with_action_planes); the runtime keeps its own
+    action_planes: bool = False
 
     def __post_init__(self) -> None:
         check(1 <= self.history <= 8, "history", f"must be in [1, 8] frames, got {self.history}")
@@ -209,6 +212,8 @@ class ObservationConfig:
         check(0 < self.fov_deg <= 360, "fov_deg", f"must be in (0, 360] degrees, got {self.fov_deg}")
         check(0.5 <= self.max_range_m <= 12, "max_range_m", f"must be in [0.5, 12] m, got {self.max_range_m}")
         check(all(0 < t <= 60 for t in self.heading_memory_s), "heading_memory_s", "must be seconds in (0, 60]")
+        check(not self.action_planes or self.kind == "depth", "action_planes",
+              "is a depth input (the ranges teacher has last_action)")
         check(not self.heading_memory_s or self.kind == "ranges", "heading_memory_s",
               "is a teacher (ranges) input for now: the depth CNN and the export have no vector input")
 

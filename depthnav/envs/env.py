@@ -39,7 +39,7 @@ from ..sim.camera import DepthCamera, apply_artefacts, render_size
 from ..config.schema import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..sim.fastsim import FastCamera, FastRobot, nearest_class
-from ..runtime.history import History
+from ..runtime.history import History, with_action_planes
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
 from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
@@ -93,6 +93,11 @@ class DepthNavEnv(gym.Env):
         else:
             low, high = self.pipeline.bounds
             shape = self.history.shape(self.pipeline.output_shape(self.camera.height, self.camera.width))
+            if obs_cfg.action_planes:  # the frames' bounds, then v / v_max in [0, 1] and w / w_max in [-1, 1]
+                plane = np.ones((1, *shape[1:]), np.float32)
+                low = np.concatenate([np.full(shape, low, np.float32), 0 * plane, -plane])
+                high = np.concatenate([np.full(shape, high, np.float32), plane, plane])
+                shape = low.shape
             self.observation_space = gym.spaces.Box(low, high, shape, np.float32)
         # physical (v, w) for the project's trainer, export and runtime; [-1, 1]^2 for generic RL libraries
         # (SB3's Gaussian with std 1 saturates on physical bounds and drives bang-bang)
@@ -293,11 +298,17 @@ class DepthNavEnv(gym.Env):
 
     def _stack(self, single: np.ndarray, fresh: bool) -> np.ndarray:
         """The policy's observation from this step's single one (history.py); also the teacher's, if kept."""
-        self._obs = (self.history.reset if fresh else self.history.push)(single)
+        self._obs = self._with_command((self.history.reset if fresh else self.history.push)(single))
         if self.privileged:
             priv = self._privileged_single()
             self._privileged = (self.privileged_history.reset if fresh else self.privileged_history.push)(priv)
         return self._obs
+
+    def _with_command(self, stacked: np.ndarray) -> np.ndarray:
+        """A depth stack with the previous command's planes appended, if the observation has them."""
+        if not self.observation.action_planes:
+            return stacked
+        return with_action_planes(stacked, self.last_action, self.task.v_max, self.task.w_max)
 
     def _distance_to_goal(self, fallback: float) -> float:
         """Shortest-path metres to the goal from here (the previous value where the grown map has no path)."""
@@ -389,7 +400,7 @@ class DepthNavEnv(gym.Env):
             self._randomize_camera(state["camera"])
         if state.get("history"):
             self.history.set_state(state["history"])
-            self._obs = self.history.stacked()
+            self._obs = self._with_command(self.history.stacked())
         if self.privileged and state.get("privileged_history"):
             self.privileged_history.set_state(state["privileged_history"])
             self._privileged = self.privileged_history.stacked()

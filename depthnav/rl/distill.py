@@ -58,6 +58,8 @@ class DistillConfig:
     # labels stay the teacher's action on each visited state. 0: off (the rng stream is then untouched).
     turn_noise: float = 0.0
     turn_noise_hold: int = 5
+    # the student also sees its previous command (observation.action_planes), as the teacher sees last_action
+    action_planes: bool = False
     validation_world: str = "procedural:validation"
     validation_episodes: int = 30
     validation_time_s: float = 180.0
@@ -88,7 +90,8 @@ class DistillConfig:
         context (history frames and stride: it imitates from the same span of time), the paper's network."""
         stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
                             generator=self.generator)
-        observation = ObservationConfig(history=teacher_obs.history, history_stride=teacher_obs.history_stride)
+        observation = ObservationConfig(history=teacher_obs.history, history_stride=teacher_obs.history_stride,
+                                        action_planes=self.action_planes)
         return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera, observation=observation,
                          preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps))
 
@@ -208,11 +211,13 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
 
 
 def _env(config: DistillConfig, world: str, teacher, train: bool):
-    """The collection env: the student's depth observation, which for a policy teacher also keeps the
-    teacher's (privileged_obs) with the teacher's range sensor and temporal context."""
+    """The collection env: the student's depth observation (with the previous command's planes if asked), which
+    for a policy teacher also keeps the teacher's (privileged_obs) with the teacher's range sensor and temporal
+    context."""
     task = replace(config.task, max_episode_steps=config.episode_steps)
     return EnvSpec(world, config.camera, config.preprocess, task, train=train,
-                   observation=replace(teacher.observation, kind="depth"), generator=config.generator, sim=config.sim,
+                   observation=replace(teacher.observation, kind="depth", action_planes=config.action_planes),
+                   generator=config.generator, sim=config.sim,
                    privileged=teacher.privileged).make()
 
 

@@ -110,6 +110,8 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "control_hz": config.task.control_hz,
         # the model's input stacks the preprocessed frames of steps t, t-stride, ... (newest first, history.py)
         "history": {"frames": config.observation.history, "stride": config.observation.history_stride},
+        # then, if true, two constant planes: the previous command's v / v_max and w / w_max (history.py)
+        "action_planes": config.observation.action_planes,
         "source": {"checkpoint": str(checkpoint), "sha256": sha256(checkpoint)},
     }
     return json.loads(json.dumps(contract))  # exactly what contract.json will hold (tuples become lists)
@@ -138,7 +140,11 @@ def export(checkpoint: Path, out: Path, fmt: str = "onnx", force: bool = False, 
     contract = build_contract(config, checkpoint, shape, "policy.onnx")
     (out / CONTRACT).write_text(json.dumps(contract, indent=2))
     nav = Navigator.from_export(out)
-    observations = np.concatenate([nav.observe(f) for f in raw])  # the deploy runtime's own preprocessing
+    observations = []  # the deploy runtime's own preprocessing, with its own previous commands
+    for f in raw:
+        nav.act(f)
+        observations.append(nav.last_observation)
+    observations = np.concatenate(observations)
     err = parity(out / "policy.onnx", actor, observations)
     contract["parity"] = {"frames": len(raw), "max_abs_diff": err, "tolerance": PARITY_TOLERANCE,
                           "passed": err <= PARITY_TOLERANCE}

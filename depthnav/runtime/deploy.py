@@ -9,7 +9,8 @@ the contract stores, then the ONNX actor returns (v, w) already inside the robot
 
 A policy trained with temporal context (contract "history") gets the same stack of recent frames the
 env built in training: the Navigator keeps them (depthnav.runtime.history), one frame per control step; call
-`reset()` when the robot starts a new run.
+`reset()` when the robot starts a new run. A policy with the previous command as input (contract
+"action_planes") gets the command this Navigator returned last, as the env gave it the one it executed last.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ import numpy as np
 import onnxruntime as ort
 
 from ..errors import FrameError, RunDirError
-from .history import History
+from .history import History, with_action_planes
 from .preprocess import Pipeline, PipelineParams
 
 CONTRACT = "contract.json"
@@ -74,17 +75,22 @@ class Navigator:
         limits = contract["limits"]
         self.low = np.array([0.0, -limits["w_max"]], np.float32)
         self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
+        self.action_planes = bool(contract.get("action_planes", False))  # contracts before it: frames only
+        self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start
+        self.last_observation: np.ndarray | None = None
 
     @classmethod
     def from_export(cls, folder: str | Path, quantized: bool = False, threads: int = 1) -> "Navigator":
         return cls(read_contract(Path(folder)), Path(folder), quantized, threads)
 
     def reset(self) -> None:
-        """Forget the recent frames (a new run starts)."""
+        """Forget the recent frames and the last command (a new run starts)."""
         self.history.ring.clear()
+        self.command = np.zeros(2, np.float32)
 
     def observe(self, frame: np.ndarray) -> np.ndarray:
-        """Check a raw frame, preprocess it and stack it with the recent ones into the model's input (1 x K x 27 x 64)."""
+        """Check a raw frame, preprocess it and stack it with the recent ones (and the last command's planes, if
+        the contract has them) into the model's input (1 x C x 27 x 64)."""
         if not isinstance(frame, np.ndarray) or frame.ndim != 2:
             raise FrameError(f"expected a 2-D depth frame (H x W), got shape {getattr(frame, 'shape', None)}")
         if frame.dtype != np.uint16:
@@ -95,13 +101,17 @@ class Navigator:
         if not frame.any():
             raise FrameError("frame is all holes (no depth data): refusing to produce a command")
         depth_m = frame.astype(np.float32) * np.float32(self.depth_scale_m)
-        return self.history.push(self.pipeline(depth_m).astype(np.float32))[None]
+        stacked = self.history.push(self.pipeline(depth_m).astype(np.float32))
+        if self.action_planes:
+            stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
+        return stacked[None]
 
     def act(self, frame: np.ndarray) -> tuple[float, float]:
-        """(v m/s, w rad/s) for one raw frame."""
-        out = self.session.run(None, {self.input_name: self.observe(frame)})[0][0]
-        v, w = np.clip(out, self.low, self.high)
-        return float(v), float(w)
+        """(v m/s, w rad/s) for one raw frame; it is also the next frame's previous command."""
+        self.last_observation = self.observe(frame)
+        out = self.session.run(None, {self.input_name: self.last_observation})[0][0]
+        self.command = np.clip(out, self.low, self.high).astype(np.float32)
+        return float(self.command[0]), float(self.command[1])
 
 
 def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:

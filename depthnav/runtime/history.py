@@ -6,6 +6,9 @@ steps t, t-S, ..., t-(K-1)S, newest first, along the first axis: depth frames be
 the CNN's input, the teacher's range vectors are concatenated. Before the episode has that many
 steps, the oldest slots repeat the first observation (as at reset). With K = 1 this is the identity.
 
+`observation.action_planes` appends the previous command as two constant planes after the frames
+(`with_action_planes`): what the policy itself did last, which the camera does not show.
+
 Used by the env (training, eval) and by the torch-free runtime (deploy.Navigator), so the robot sees
 exactly the stack the policy was trained on.
 """
@@ -55,3 +58,10 @@ class History:
     def set_state(self, state: list, dtype: type = np.float32) -> None:
         self.ring.clear()
         self.ring.extend(np.asarray(o, dtype) for o in state)
+
+
+def with_action_planes(frames: np.ndarray, command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
+    """The stacked frames (K x H x W) then two constant planes, the previous command's v / v_max and w / w_max."""
+    scaled = np.asarray(command, np.float32) / np.array([v_max, w_max], np.float32)
+    planes = np.broadcast_to(scaled[:, None, None], (2, *frames.shape[1:]))
+    return np.concatenate([frames, planes.astype(frames.dtype)])
