@@ -10,6 +10,7 @@ import torch
 from depthnav.rl import checkpoint as ckpt
 from depthnav.config.schema import ObservationConfig, RunConfig, StageConfig, TaskConfig
 from depthnav.config.strictyaml import Invalid
+from depthnav.errors import FrameError
 from depthnav.runtime.deploy import Navigator
 from depthnav.envs.env import DepthNavEnv
 from depthnav.rl.export import export
@@ -129,3 +130,8 @@ def test_export_runtime_feeds_back_its_own_last_command(tmp_path):
     nav.reset()
     nav.act(frames[0])
     assert not nav.last_observation[0, 1:].any()  # a new run starts from standing still
+    assert nav.command.any()
+    with pytest.raises(FrameError):
+        nav.act(np.zeros_like(frames[0]))  # all holes: no command, the robot stops
+    nav.act(frames[1])
+    assert not nav.last_observation[0, 1:].any()

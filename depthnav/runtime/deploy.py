@@ -107,8 +107,13 @@ class Navigator:
         return stacked[None]
 
     def act(self, frame: np.ndarray) -> tuple[float, float]:
-        """(v m/s, w rad/s) for one raw frame; it is also the next frame's previous command."""
-        self.last_observation = self.observe(frame)
+        """(v m/s, w rad/s) for one raw frame; it is also the next frame's previous command. A refused frame
+        (FrameError) gives no command, so the robot stops: the next frame's previous command is zero."""
+        try:
+            self.last_observation = self.observe(frame)
+        except FrameError:
+            self.command = np.zeros(2, np.float32)
+            raise
         out = self.session.run(None, {self.input_name: self.last_observation})[0][0]
         self.command = np.clip(out, self.low, self.high).astype(np.float32)
         return float(self.command[0]), float(self.command[1])
