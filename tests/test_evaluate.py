@@ -224,6 +224,7 @@ def test_pick_copies_the_best_on_validation_and_refuses_held_out_worlds(tmp_path
     r = json.loads(report.read_text())
     rates = {Path(c["checkpoint"]).stem: c["collision_rate"] for c in r["candidates"]}
     assert rates["still"] == 0.0 and rates["fast"] > 0  # straight ahead at 0.22 m/s meets a wall within 4.4 m
+    assert [e["outcome"] for e in r["candidates"][0]["per_episode"]] == ["collision"] * 2
     assert r["picked"] == str(paths[1]) and out.read_bytes() == paths[1].read_bytes()  # no success: fewest collisions
     for world in ("unseen", "procedural:test"):
         result = runner.invoke(app, ["pick", str(paths[0]), "--out", str(tmp_path / "x.pt"), "--world", world])
