@@ -7,12 +7,14 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
+import pytest
 import torch
 from typer.testing import CliRunner
 
 from depthnav.rl import checkpoint as ckpt
 from depthnav.rl.checkpoint import load_policy
 from depthnav.cli import app
+from depthnav.config.strictyaml import Invalid
 from depthnav.config.schema import NetworkConfig, ObservationConfig, RunConfig, StageConfig
 from depthnav.rl.distill import DistillConfig, _fit, distill, load_distill_config, normalized
 from depthnav.rl.policy import ActorCritic
@@ -50,6 +52,29 @@ def test_fit_pulls_the_student_onto_the_teachers_actions():
     before = error()
     _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
     assert error() < 0.3 * before
+
+
+def test_action_dropout_hides_the_command_planes_from_part_of_the_fit():
+    """A copy task (the label's turn rate is the one in the command plane; the frame is noise): a student fitted
+    with the planes always shown copies it, one fitted with most planes zeroed cannot; both judged with planes."""
+    rng = np.random.default_rng(0)
+    w = rng.uniform(-0.4, 0.4, 256)
+    obs = np.concatenate([rng.normal(0, 0.1, (256, 1, 27, 64)), np.full((256, 1, 27, 64), 0.5),
+                          np.broadcast_to((w / 0.5)[:, None, None, None], (256, 1, 27, 64))], 1).astype(np.float16)
+    actions = np.stack([np.full(256, 0.11), w], 1).astype(np.float32)
+    errors = {}
+    for dropout in (0.0, 0.9):
+        config = DistillConfig(teacher="t.pt", epochs=20, lr=3e-3, network=NetworkConfig(fc1=32, fc2=32),
+                               action_planes=True, action_dropout=dropout)
+        torch.manual_seed(1)
+        student = ActorCritic(config.network, (3, 27, 64), config.task.v_max, config.task.w_max)
+        _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
+        with torch.no_grad():
+            pred = student.squash(student.distribution(torch.from_numpy(obs.astype(np.float32))).mean)
+        errors[dropout] = float((pred[:, 1] - torch.from_numpy(w).float()).pow(2).mean())
+    assert errors[0.0] < 0.5 * errors[0.9]
+    with pytest.raises(Invalid, match="action_planes"):
+        DistillConfig(teacher="t.pt", action_dropout=0.5)
 
 
 def test_distill_end_to_end_writes_a_depth_student(tmp_path):

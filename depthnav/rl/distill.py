@@ -60,6 +60,9 @@ class DistillConfig:
     turn_noise_hold: int = 5
     # the student also sees its previous command (observation.action_planes), as the teacher sees last_action
     action_planes: bool = False
+    # the share of training frames whose command planes are zeroed in the fit (past-motion dropout, ChauffeurNet,
+    # Bansal et al. 2018): those must be read from the frame alone, against copying the previous command
+    action_dropout: float = 0.0
     validation_world: str = "procedural:validation"
     validation_episodes: int = 30
     validation_time_s: float = 180.0
@@ -84,6 +87,8 @@ class DistillConfig:
             check(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
         check(self.lr > 0 and self.student_std > 0, "lr", "lr and student_std must be > 0")
         check(self.expert_behind_m >= 0, "expert_behind_m", f"must be >= 0 m, got {self.expert_behind_m}")
+        check(0 <= self.action_dropout < 1, "action_dropout", f"must be in [0, 1), got {self.action_dropout}")
+        check(self.action_dropout == 0 or self.action_planes, "action_dropout", "needs action_planes: true")
 
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
@@ -373,6 +378,9 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
         for start in range(0, n, config.batch_size):
             idx = order[start : start + config.batch_size]
             batch = torch.from_numpy(obs[idx.numpy()].astype(np.float32))
+            if config.action_dropout > 0:  # the last two channels are the command planes
+                dropped = torch.rand(len(batch)) < config.action_dropout
+                batch[dropped, -2:] = 0.0
             dist = student.distribution(batch)
             pred = normalized(student.squash(dist.mean), config.task)
             loss = (pred - target[idx]).pow(2).sum(-1).mean() + 0.1 * (dist.stddev - config.student_std).pow(2).mean()
