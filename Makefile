@@ -21,7 +21,8 @@ test: $(STAMP)
 # The navigating policy: the privileged ranges teacher (PPO on inverse-depth ranges with the progress and
 # wall-following terms, policy LR 1e-4; ~38 min here), then two depth students (DAgger on the fast backend,
 # near-range grayscale, 8 rounds of 40k frames, seeds 0 and 1; ~27 min each here), then the one that does better
-# on the 60 validation episodes (depthnav pick; ~3 min each) is runs/student.pt. Every part resumes if
+# on 200 validation episodes (seeds 60-259, the fast backend: depthnav pick, ~4 min each; 60 episodes flattered
+# every pick by up to 10 points) is runs/student.pt. Every part resumes if
 # interrupted (make train again); the teacher's best_validation.pt (picked over latest.pt on 60 validation
 # episodes) is distilled.
 SEEDS := 0 1
@@ -37,7 +38,7 @@ train: $(STAMP)
 			--teacher runs/teacher/checkpoints/best_validation.pt || exit 1; fi; \
 	done
 	test -f runs/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),runs/student-seed$(s)/student.pt) \
-		--out runs/student.pt --workers 2 --json runs/pick.json
+		--out runs/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --json runs/pick.json
 
 # The paper's method as the paper states it (pure PPO from depth, Table 1 values): hours on 2 cores.
 train-paper: $(STAMP)
