@@ -1,0 +1,32 @@
+# PPO fine-tuning of the shipped student on its teacher's own reward (issue 10, step 3): curricula/finetune-
+# asymmetric.yaml paid progress and a goal bonus only, while the student imitates a teacher paid for wall following
+# too, so the fine-tuning pulled it towards another task; here the reward is teacher-wall.yaml's (progress 50 a
+# metre, wall following 1.0 at 0.4 m, collision -100, no motion term). The asymmetric critic (an MLP on the
+# teacher's observation) is kept, and the actor LR is 5x the paper's 1e-5, at which 250k steps did not move the
+# student. Run: `depthnav train curricula/finetune-wall.yaml --init checkpoints/student.pt`.
+seed: 0
+observation: {kind: depth, rays: 33, fov_deg: 87.0, max_range_m: 4.0, last_action: true, range_encoding: inverse_depth}
+preprocess: {encoding: log}
+ppo:
+  rollout_steps: 4096
+  minibatch_size: 256
+  epochs: 4
+  policy_lr: 5.0e-5
+  value_lr: 1.0e-3
+  envs_per_worker: 8
+  threads: 1
+  critic: privileged
+  critic_warmup_updates: 5
+task:
+  max_episode_steps: 1000
+  progress_reward: 50.0
+  motion_reward: 0.0
+  wall_follow_reward: 1.0
+  wall_follow_m: 0.4
+stages:
+  - name: finetune
+    world: procedural:train
+    sim: fast
+    generator: {every_episodes: 4}
+    max_steps: 1000000
+    target: {metric: validation_success, threshold: 0.95, episodes: 30, every_updates: 10, time_limit_s: 180}
