@@ -29,4 +29,6 @@ stages:
     sim: fast
     generator: {every_episodes: 4}
     max_steps: 1000000
-    target: {metric: validation_success, threshold: 0.95, episodes: 30, every_updates: 10, time_limit_s: 180}
+    # threshold 1.0: at 0.95 a 30-episode check (96.7% at 205k steps) ended the first run, whose weights then did
+    # 78.5% on 200 fresh validation episodes, as the student did before; so the run takes its whole budget
+    target: {metric: validation_success, threshold: 1.0, episodes: 30, every_updates: 10, time_limit_s: 180}
