@@ -39,7 +39,7 @@ from ..sim.camera import DepthCamera, apply_artefacts, render_size
 from ..config.schema import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..sim.fastsim import FastCamera, FastRobot, nearest_class
-from ..runtime.history import History, with_action_planes
+from ..runtime.history import History, scaled_command, with_action_planes
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
 from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
@@ -273,8 +273,7 @@ class DepthNavEnv(gym.Env):
         else:
             obs = ranges / self.observation.max_range_m
         if self.observation.last_action:
-            scaled = self.last_action / np.array([self.task.v_max, self.task.w_max], np.float32)
-            obs = np.concatenate([obs, scaled])
+            obs = np.concatenate([obs, scaled_command(self.last_action, self.task.v_max, self.task.w_max)])
         if self.observation.heading_memory_s:
             turned = [self.turn_history[len(self.turn_history) - round(t * self.task.control_hz):].sum() * self.dt / math.pi
                       for t in self.observation.heading_memory_s]

@@ -60,8 +60,13 @@ class History:
         self.ring.extend(np.asarray(o, dtype) for o in state)
 
 
+def scaled_command(command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
+    """A command (v, w) as (v / v_max, w / w_max), in [0, 1] x [-1, 1]: the student's planes and the teacher's
+    last_action both read it so."""
+    return np.asarray(command, np.float32) / np.array([v_max, w_max], np.float32)
+
+
 def with_action_planes(frames: np.ndarray, command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
     """The stacked frames (K x H x W) then two constant planes, the previous command's v / v_max and w / w_max."""
-    scaled = np.asarray(command, np.float32) / np.array([v_max, w_max], np.float32)
-    planes = np.broadcast_to(scaled[:, None, None], (2, *frames.shape[1:]))
+    planes = np.broadcast_to(scaled_command(command, v_max, w_max)[:, None, None], (2, *frames.shape[1:]))
     return np.concatenate([frames, planes.astype(frames.dtype)])
