@@ -99,6 +99,17 @@ def test_distill_end_to_end_writes_a_depth_student(tmp_path):
     assert result.exit_code == 2 and "teacher sees the ground-truth map" in result.output
 
 
+def test_a_student_setting_only_the_run_config_refuses_is_one_line_naming_the_file(tmp_path):
+    """A crop as tall as the image is refused when the file is read, not as a traceback after the teacher loads."""
+    cfg = tmp_path / "student.yaml"
+    cfg.write_text("teacher: expert\nworlds: [maze]\n")
+    result = runner.invoke(app, ["distill", str(cfg), "--run-dir", str(tmp_path / "run"),
+                                 "--set", "preprocess.keep_rows=36"])
+    assert result.exit_code == 2
+    assert f"{cfg}: preprocess.keep_rows: must be < 36" in " ".join(result.output.split())
+    assert not (tmp_path / "run").exists()
+
+
 def test_an_interrupted_distillation_resumes_to_the_uninterrupted_result(tmp_path):
     """Killed after round 0 (Ctrl-C in the round's report), `depthnav resume` redoes nothing and ends with the
     student, metrics and pick of a run that was never stopped."""

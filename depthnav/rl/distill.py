@@ -37,7 +37,7 @@ from ..config.schema import (CameraConfig, GeneratorConfig, NetworkConfig, Obser
 from ..errors import CheckpointError, ConfigError, RunDirError
 from ..envs.spec import EnvSpec
 from .policy import ActorCritic
-from ..config.strictyaml import build, check, load_with_overrides, load_yaml, to_dict
+from ..config.strictyaml import Invalid, build, check, load_with_overrides, load_yaml, to_dict
 
 
 @dataclass(frozen=True)
@@ -117,6 +117,10 @@ def load_distill_config(path: Path, overrides: list[str] | None = None, seed: in
             check_world(world)
         except ConfigError as exc:
             raise ConfigError(f"{path}: worlds[{i}]: {exc}") from None
+    try:  # the student's run config cross-checks camera, preprocess and task (a crop taller than the image)
+        config.student_run_config(ObservationConfig())
+    except Invalid as exc:
+        raise ConfigError(f"{path}: {exc.key}: {exc.message}") from None
     return config
 
 
