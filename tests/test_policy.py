@@ -32,6 +32,22 @@ def test_sampled_actions_stay_in_the_robots_ranges():
     assert action[:, 1].abs().max() <= 0.5 and value.shape == (512,)
 
 
+def test_act_one_gives_the_batch_paths_actions_exactly():
+    """The single-frame shortcut (no Normal built for the mean) drives as `act` does, to the last bit."""
+    policy = make_policy()
+    with torch.no_grad():
+        policy.actor_head.weight.mul_(100)  # means away from zero, so a wrong column or squash would show
+    frames = torch.randn(16, 1, 27, 64)
+    means = [policy.act(f[None], deterministic=True)[0][0].numpy() for f in frames]  # batch 1 against batch 1:
+    for frame, mean in zip(frames, means):  # a larger batch may round the last bit differently
+        assert np.array_equal(policy.act_one(frame.numpy()), mean)
+    assert np.std(means, axis=0).min() > 1e-4  # the frames drive differently: a constant would not test much
+    torch.manual_seed(5)
+    sampled = policy.act_one(frames[0].numpy(), deterministic=False)
+    torch.manual_seed(5)
+    assert np.array_equal(sampled, policy.act(frames[:1])[0][0].numpy())
+
+
 def test_log_prob_of_squashed_action_matches_sampling():
     """P(action in a box) from 200k samples equals the integral of exp(log_prob_action) over the box."""
     policy = make_policy()

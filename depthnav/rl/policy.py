@@ -118,8 +118,10 @@ class ActorCritic(nn.Module):
     def act_one(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
         """(v, w) of one observation from the actor alone (no critic pass, which `act` makes): the squashed
         mean, or a sample; the same actions `act` gives."""
-        dist = self.distribution(torch.from_numpy(obs[None]))
-        return self.squash(dist.mean if deterministic else dist.sample())[0].numpy()
+        x = torch.from_numpy(obs[None])
+        if deterministic:  # the mean without building the Normal, whose argument checks cost as much as the CNN
+            return self.squash(self.actor_head(self.actor_trunk(x))[:, :2])[0].numpy()
+        return self.squash(self.distribution(x).sample())[0].numpy()
 
     def evaluate(self, obs: torch.Tensor, u: torch.Tensor, critic_obs: torch.Tensor
                  ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
