@@ -20,11 +20,11 @@ test: $(STAMP)
 
 # The navigating policy: the privileged ranges teacher (PPO on inverse-depth ranges with the progress and
 # wall-following terms, policy LR 1e-4; ~38 min here), then two depth students (DAgger on the fast backend,
-# near-range grayscale, 8 rounds of 40k frames, seeds 0 and 1; ~27 min each here), then the one that does better
-# on 200 validation episodes (seeds 60-259, the fast backend: depthnav pick, ~4 min each; 60 episodes flattered
-# every pick by up to 10 points) is runs/student.pt. Every part resumes if
-# interrupted (make train again); the teacher's best_validation.pt (picked over latest.pt on 60 validation
-# episodes) is distilled.
+# near-range grayscale, the previous command as two input planes with past-motion dropout 0.5, 8 rounds of 40k
+# frames, seeds 0 and 1, one after the other; ~28 min each here beside another run, less alone), then the one
+# that does better on 200 validation episodes (seeds 60-259, the fast backend: depthnav pick, ~4 min each; 60
+# episodes flattered every pick by up to 10 points) is runs/student.pt. Every part resumes if interrupted (make
+# train again); the teacher's best_validation.pt (picked over latest.pt on 60 validation episodes) is distilled.
 SEEDS := 0 1
 train: $(STAMP)
 	if ! grep -qs '"finished": true' runs/teacher/summary.json; then \
@@ -34,7 +34,7 @@ train: $(STAMP)
 	for s in $(SEEDS); do \
 		if test -f runs/student-seed$$s/summary.json; then continue; fi; \
 		if test -f runs/student-seed$$s/config.yaml; then $(BIN)/depthnav resume runs/student-seed$$s || exit 1; \
-		else $(BIN)/depthnav distill curricula/student-wall.yaml --seed $$s --run-dir runs/student-seed$$s \
+		else $(BIN)/depthnav distill curricula/student-wall-planes-dropout.yaml --seed $$s --run-dir runs/student-seed$$s \
 			--teacher runs/teacher/checkpoints/best_validation.pt || exit 1; fi; \
 	done
 	test -f runs/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),runs/student-seed$(s)/student.pt) \

@@ -16,6 +16,10 @@ lr: 0.001
 batch_size: 256
 student_std: 0.3
 episode_steps: 1000
+turn_noise: 0.0
+turn_noise_hold: 5
+action_planes: true
+action_dropout: 0.5
 validation_world: procedural:validation
 validation_episodes: 30
 validation_time_s: 180.0

@@ -1,5 +1,5 @@
 # PPO fine-tuning of the distilled student with an asymmetric critic (issue 10, steps 3 and the +- critic row):
-# `depthnav train curricula/finetune-asymmetric.yaml --init checkpoints/student.pt`. The actor is the student's
+# `depthnav train curricula/finetune-asymmetric.yaml --init checkpoints/student-wall-seed1.pt`. The actor is the student's
 # CNN on its log-grayscale frames; the critic (`ppo.critic: privileged`) is an MLP on the teacher's observation
 # (33 map ranges over the camera's field as inverse depth, and the last action), so the value is learnt from
 # what decides it: finetune.yaml's CNN critic started blind and 123k steps did not improve the student. The

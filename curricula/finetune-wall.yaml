@@ -3,7 +3,7 @@
 # too, so the fine-tuning pulled it towards another task; here the reward is teacher-wall.yaml's (progress 50 a
 # metre, wall following 1.0 at 0.4 m, collision -100, no motion term). The asymmetric critic (an MLP on the
 # teacher's observation) is kept, and the actor LR is 5x the paper's 1e-5, at which 250k steps did not move the
-# student. Run: `depthnav train curricula/finetune-wall.yaml --init checkpoints/student.pt`.
+# student. Run: `depthnav train curricula/finetune-wall.yaml --init checkpoints/student-wall-seed1.pt`.
 seed: 0
 observation: {kind: depth, rays: 33, fov_deg: 87.0, max_range_m: 4.0, last_action: true, range_encoding: inverse_depth}
 preprocess: {encoding: log}

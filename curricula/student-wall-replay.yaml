@@ -2,7 +2,7 @@
 # training worlds, and half of those are one of the 33 training worlds where the shipped student failed and its
 # teacher succeeded on the same spawn (the students' own errors, which DAgger's labels can mend; where the teacher
 # fails too its labels cannot). Mined on the train split only, 400 episodes each, the same worlds and spawns:
-#   depthnav eval --world procedural:train --checkpoint checkpoints/student.pt --episodes 400 --seed 0 --workers 2
+#   depthnav eval --world procedural:train --checkpoint checkpoints/student-wall-seed1.pt --episodes 400 --seed 0 --workers 2
 #     --sim fast --json results/train_student_400_fast.json   (80.0%: 33 failures the teacher drove, 47 it did not)
 #   depthnav eval --world procedural:train --checkpoint checkpoints/teacher-wall.pt --episodes 400 --seed 0
 #     --workers 2 --json results/train_teacher_wall_400.json   (85.5%)
