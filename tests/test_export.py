@@ -152,3 +152,21 @@ def test_a_log_encoded_policy_runs_the_same_on_the_robot(tmp_path):
     with torch.no_grad():
         expected = DeterministicActor(policy).eval()(torch.from_numpy(obs[None].astype(np.float32)))[0].numpy()
     assert np.abs(np.array(nav.act(frame)) - expected).max() <= 1e-5
+
+
+@pytest.mark.parametrize("encoding", ["linear", "log"])
+def test_the_runtimes_grayscale_lookup_is_the_arithmetic_to_the_bit(encoding):
+    """Navigator reads a raw frame's grayscale from a 65,536-entry table: every reading, and a frame with holes and
+    the D455's whole range, give exactly depth_to_gray of the metres, as training computes them."""
+    from depthnav.runtime.preprocess import depth_to_gray, gray_table
+
+    table = gray_table(0.001, 7.3, encoding)
+    readings = np.arange(65536, dtype=np.uint16)
+    rng = np.random.default_rng(0)
+    frame = rng.integers(0, 12000, (360, 640)).astype(np.uint16)
+    frame[rng.random(frame.shape) < 0.1] = 0
+    for raw in (readings, frame):
+        direct = depth_to_gray(raw.astype(np.float32) * np.float32(0.001), 7.3, encoding)
+        assert table[raw].dtype == direct.dtype and np.array_equal(table[raw], direct)
+    assert np.unique(table[frame]).size > 200  # the frame spans many gray levels, holes stay 0
+    assert table[0] == 0

@@ -25,7 +25,7 @@ import onnxruntime as ort
 
 from ..errors import FrameError, RunDirError
 from .history import History, with_action_planes
-from .preprocess import Pipeline, PipelineParams
+from .preprocess import Pipeline, PipelineParams, gray_table
 
 CONTRACT = "contract.json"
 CONTRACT_SCHEMA = "depthnav.export"
@@ -69,6 +69,8 @@ class Navigator:
         self.session = session(Path(folder) / name, threads)
         self.input_name = contract["model"]["input"]
         self.depth_scale_m = contract["sensor"]["depth_units_m"]
+        q = self.pipeline.params  # the grayscale of every possible reading: a frame's is one lookup
+        self.gray = gray_table(self.depth_scale_m, q.gray_max_m, q.encoding, q.near_m)
         self.aspect = contract["camera"]["width"] / contract["camera"]["height"]
         history = contract.get("history", {"frames": 1, "stride": 1})  # contracts before temporal context
         self.history = History(history["frames"], history["stride"])
@@ -100,8 +102,7 @@ class Navigator:
             raise FrameError(f"frame {w}x{h} does not have the contract's aspect {self.aspect:.3f} (640x360 family)")
         if not frame.any():
             raise FrameError("frame is all holes (no depth data): refusing to produce a command")
-        depth_m = frame.astype(np.float32) * np.float32(self.depth_scale_m)
-        stacked = self.history.push(self.pipeline(depth_m).astype(np.float32))
+        stacked = self.history.push(self.pipeline.gray_stages(self.gray[frame])["output"][None].astype(np.float32))
         if self.action_planes:
             stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
         return stacked[None]

@@ -63,6 +63,14 @@ def depth_to_gray(depth_m: np.ndarray, gray_max_m: float, encoding: str = "linea
     return np.clip(depth_m * (255.0 / gray_max_m), 0.0, 255.0).astype(np.float32)
 
 
+def gray_table(depth_unit_m: float, gray_max_m: float, encoding: str = "linear", near_m: float = LOG_NEAR_M
+               ) -> np.ndarray:
+    """depth_to_gray of every uint16 reading (metres = reading x depth_unit_m), so that a raw frame's grayscale
+    is one lookup, `table[frame]`: the same values, elementwise, at a fraction of the log encoding's cost."""
+    readings = np.arange(65536, dtype=np.float32) * np.float32(depth_unit_m)
+    return depth_to_gray(readings, gray_max_m, encoding, near_m)
+
+
 def gray_to_depth(gray: np.ndarray, gray_max_m: float, encoding: str = "linear",
                   near_m: float = LOG_NEAR_M) -> np.ndarray:
     """The inverse of depth_to_gray (0 stays 0): a hand-written controller reads metres back from the image."""
@@ -119,8 +127,14 @@ class Pipeline:
                ) -> dict[str, np.ndarray]:
         """Every intermediate image, in order (for the ssim-check picture and for tests)."""
         q = self.params
-        out = {"raw": depth_to_gray(depth_m, q.gray_max_m, q.encoding, q.near_m)}
-        img = out["raw"]
+        return self.gray_stages(depth_to_gray(depth_m, q.gray_max_m, q.encoding, q.near_m), rng, train)
+
+    def gray_stages(self, raw: np.ndarray, rng: np.random.Generator | None = None, train: bool = False
+                    ) -> dict[str, np.ndarray]:
+        """The stages after the grayscale step, from a grayscale frame (depth_to_gray's, or gray_table's)."""
+        q = self.params
+        out = {"raw": raw}
+        img = raw
         if q.resize:
             img = out["resized"] = resize(img, q.size)
         if q.crop:
