@@ -8,6 +8,8 @@ from typer.testing import CliRunner
 
 from depthnav.cli import app
 from depthnav.envs.env import DepthNavEnv
+from depthnav.evaluation.evaluate import default_checkpoint
+from depthnav.rl.checkpoint import load_policy
 
 runner = CliRunner()
 
@@ -26,11 +28,13 @@ def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
         for key in ("torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms"):
             assert m[key]["p50"] > 0
         assert m["fit_samples_per_s"] > 0
-    # FLOPs counted by hand, 2 per multiply-add: conv1 8@5x5 over 14x32 outputs, conv2 16@3x3x8 over 7x16,
+    # the shipped policy's input channels: the frame, and two command planes if it has them (action_planes)
+    c = load_policy(default_checkpoint())[0].input_shape[0]
+    # FLOPs counted by hand, 2 per multiply-add: conv1 8@5x5xc over 14x32 outputs, conv2 16@3x3x8 over 7x16,
     # FC 384->512, 512->256, head 256->4
-    assert r["policy"]["flops"] == 2 * (8 * 25 * 14 * 32 + 16 * 8 * 9 * 7 * 16 + 384 * 512 + 512 * 256 + 256 * 4)
+    assert r["policy"]["flops"] == 2 * (8 * 25 * c * 14 * 32 + 16 * 8 * 9 * 7 * 16 + 384 * 512 + 512 * 256 + 256 * 4)
     assert r["resnet18"]["flops"] > 50 * r["policy"]["flops"]
-    assert r["policy"]["parameters"] == 330_852  # actor only: what the robot runs
+    assert r["policy"]["parameters"] == 330_852 + 8 * 25 * (c - 1)  # actor only: what the robot runs
     assert set(r["speedup_vs_resnet18"]) == {"torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms"}
     assert r["deploy"]["peak_rss_mb"] > 10 and r["deploy"]["heavy_modules_loaded"] == "-"
     for world in ("maze", "corridor"):
