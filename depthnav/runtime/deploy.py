@@ -2,7 +2,8 @@
 
 No torch, no pybullet (a test imports this module in a clean subprocess to prove it). A frame goes
 through the very same preprocessing code as in training (depthnav.runtime.preprocess), with the parameters
-the contract stores, then the ONNX actor returns (v, w) already inside the robot's limits.
+the contract stores (its grayscale step read from a table of all uint16 readings, the same values to the bit),
+then the ONNX actor returns (v, w) already inside the robot's limits.
 
     nav = Navigator.from_export("export/")
     v, w = nav.act(depth_frame_uint16_mm)   # e.g. a RealSense D455 frame, 0 = no data
