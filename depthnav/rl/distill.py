@@ -37,7 +37,7 @@ from ..config.schema import (CameraConfig, GeneratorConfig, NetworkConfig, Obser
 from ..errors import CheckpointError, ConfigError, RunDirError
 from ..envs.spec import EnvSpec
 from .policy import ActorCritic
-from ..config.strictyaml import Invalid, build, check, load_with_overrides, load_yaml, to_dict
+from ..config.strictyaml import build, check, load_with_overrides, load_yaml, to_dict
 
 
 @dataclass(frozen=True)
@@ -89,6 +89,9 @@ class DistillConfig:
         check(self.expert_behind_m >= 0, "expert_behind_m", f"must be >= 0 m, got {self.expert_behind_m}")
         check(0 <= self.action_dropout < 1, "action_dropout", f"must be in [0, 1), got {self.action_dropout}")
         check(self.action_dropout == 0 or self.action_planes, "action_dropout", "needs action_planes: true")
+        # the student's run config cross-checks camera, preprocess and task (a crop as tall as the image), so such a
+        # file is refused when it is read, not after the teacher loads
+        self.student_run_config(ObservationConfig())
 
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
@@ -117,10 +120,6 @@ def load_distill_config(path: Path, overrides: list[str] | None = None, seed: in
             check_world(world)
         except ConfigError as exc:
             raise ConfigError(f"{path}: worlds[{i}]: {exc}") from None
-    try:  # the student's run config cross-checks camera, preprocess and task (a crop taller than the image)
-        config.student_run_config(ObservationConfig())
-    except Invalid as exc:
-        raise ConfigError(f"{path}: {exc.key}: {exc.message}") from None
     return config
 
 
