@@ -16,7 +16,7 @@ from depthnav.rl.checkpoint import load_policy
 from depthnav.cli import app
 from depthnav.config.strictyaml import Invalid
 from depthnav.config.schema import NetworkConfig, ObservationConfig, RunConfig, StageConfig
-from depthnav.rl.distill import DistillConfig, _fit, distill, load_distill_config, normalized
+from depthnav.rl.distill import DistillConfig, _fit, distill, keyframe_weights, load_distill_config, normalized
 from depthnav.rl.policy import ActorCritic
 
 runner = CliRunner()
@@ -223,3 +223,37 @@ def test_turn_noise_perturbs_the_driving_and_is_checked(tmp_path):
     cfg.write_text(f"teacher: {teacher_path}\nturn_noise: -0.1\n")
     result = runner.invoke(app, ["distill", str(cfg)])
     assert result.exit_code == 2 and "turn_noise" in result.output
+
+
+def test_keyframe_weights_follow_the_labels_departure_from_the_previous_command():
+    planes = np.array([[0.5, 0.0], [0.5, 0.0], [0.0, 0.0]], np.float32)  # the last frame starts an episode
+    obs = np.concatenate([np.zeros((3, 1, 4, 4)), np.broadcast_to(planes[:, :, None, None], (3, 2, 4, 4))], 1)
+    target = torch.tensor([[0.5, 0.0], [0.0, 1.0], [0.9, 0.5]])
+    assert keyframe_weights(obs.astype(np.float16), target, 0.0) is None
+    assert keyframe_weights(obs.astype(np.float16), target, 10.0).tolist() == pytest.approx([1.0, 1 + 10 * 1.25, 1.0])
+    with pytest.raises(Invalid, match="action_planes"):
+        DistillConfig(teacher="t.pt", keyframe_weight=50)
+
+
+def test_keyframe_weighting_moves_the_fit_towards_the_rare_frames_where_the_teacher_turns():
+    """Every frame looks the same (noise, a straight previous command); 1 label in 32 is a hard turn. The plain fit
+    settles near the mean turn (0.45 / 32); with keyframe_weight 50 a turn frame weighs 1 + 50 x 0.9^2, so the
+    weighted optimum is 16 x 41.5 x 0.45 / (16 x 41.5 + 496) = 0.26 rad/s."""
+    rng = np.random.default_rng(0)
+    n = 512
+    turn = np.arange(n) % 32 == 0
+    obs = np.concatenate([rng.normal(0, 0.01, (n, 1, 27, 64)), np.full((n, 1, 27, 64), 0.5),
+                          np.zeros((n, 1, 27, 64))], 1).astype(np.float16)
+    actions = np.stack([np.full(n, 0.11), np.where(turn, 0.45, 0.0)], 1).astype(np.float32)
+    mean_turn = {}
+    for weight in (0.0, 50.0):
+        config = DistillConfig(teacher="t.pt", epochs=20, lr=3e-3, network=NetworkConfig(fc1=32, fc2=32),
+                               action_planes=True, keyframe_weight=weight)
+        torch.manual_seed(1)
+        student = ActorCritic(config.network, (3, 27, 64), config.task.v_max, config.task.w_max)
+        _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
+        with torch.no_grad():
+            pred = student.squash(student.distribution(torch.from_numpy(obs.astype(np.float32))).mean)
+        mean_turn[weight] = float(pred[:, 1].mean())
+    assert mean_turn[0.0] == pytest.approx(0.45 / 32, abs=0.03)
+    assert mean_turn[50.0] == pytest.approx(16 * 41.5 * 0.45 / (16 * 41.5 + 496), abs=0.05)

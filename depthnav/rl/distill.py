@@ -63,6 +63,12 @@ class DistillConfig:
     # the share of training frames whose command planes are zeroed in the fit (past-motion dropout, ChauffeurNet,
     # Bansal et al. 2018): those must be read from the frame alone, against copying the previous command
     action_dropout: float = 0.0
+    # keyframe weighting (Wen et al., ICML 2021, against copycat students): a frame's squared error weighs
+    # 1 + keyframe_weight x |label - previous command|^2 (both scaled as the planes are), so the rare frames where
+    # the teacher departs from what was just done (a stop and turn before a brick) are not drowned by the many where
+    # repeating the last command is right. Needs action_planes (the previous command is read from them); an
+    # episode's first frame (planes 0, 0) weighs 1. 0: off.
+    keyframe_weight: float = 0.0
     validation_world: str = "procedural:validation"
     validation_episodes: int = 30
     validation_time_s: float = 180.0
@@ -89,6 +95,8 @@ class DistillConfig:
         check(self.expert_behind_m >= 0, "expert_behind_m", f"must be >= 0 m, got {self.expert_behind_m}")
         check(0 <= self.action_dropout < 1, "action_dropout", f"must be in [0, 1), got {self.action_dropout}")
         check(self.action_dropout == 0 or self.action_planes, "action_dropout", "needs action_planes: true")
+        check(self.keyframe_weight >= 0, "keyframe_weight", f"must be >= 0, got {self.keyframe_weight}")
+        check(self.keyframe_weight == 0 or self.action_planes, "keyframe_weight", "needs action_planes: true")
         # the student's run config cross-checks camera, preprocess and task (a crop as tall as the image), so such a
         # file is refused when it is read, not after the teacher loads
         self.student_run_config(ObservationConfig())
@@ -373,6 +381,7 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
     torch.set_num_threads(config.threads)
     student.train()
     target = normalized(torch.from_numpy(actions), config.task)
+    weight = keyframe_weights(obs, target, config.keyframe_weight)
     n = len(obs)
     losses = []
     for _ in range(config.epochs):
@@ -386,13 +395,26 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
                 batch[dropped, -2:] = 0.0
             dist = student.distribution(batch)
             pred = normalized(student.squash(dist.mean), config.task)
-            loss = (pred - target[idx]).pow(2).sum(-1).mean() + 0.1 * (dist.stddev - config.student_std).pow(2).mean()
+            error = (pred - target[idx]).pow(2).sum(-1)
+            fit = error.mean() if weight is None else (weight[idx] * error).sum() / weight[idx].sum()
+            loss = fit + 0.1 * (dist.stddev - config.student_std).pow(2).mean()
             optimizer.zero_grad(set_to_none=True)
             loss.backward()
             optimizer.step()
             losses.append(loss.item())
     student.eval()
     return float(np.mean(losses))
+
+
+def keyframe_weights(obs: np.ndarray, target: torch.Tensor, keyframe_weight: float) -> torch.Tensor | None:
+    """Each frame's weight in the fit with keyframe weighting (None without: a plain mean, as before): 1 +
+    keyframe_weight x the squared distance of the (scaled) label from the previous command in the frame's last two
+    planes; 1 where those are both 0 (an episode's first frame)."""
+    if keyframe_weight == 0:
+        return None
+    previous = torch.from_numpy(obs[:, -2:, 0, 0].astype(np.float32))
+    fresh = (previous == 0).all(-1)
+    return torch.where(fresh, torch.ones(len(obs)), 1 + keyframe_weight * (target - previous).pow(2).sum(-1))
 
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
