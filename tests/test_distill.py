@@ -54,6 +54,17 @@ def test_fit_pulls_the_student_onto_the_teachers_actions():
     assert error() < 0.3 * before
 
 
+def fitted_turns(obs: np.ndarray, actions: np.ndarray, **options) -> torch.Tensor:
+    """The turn rates a small student with command planes predicts on `obs` after 20 epochs of `_fit` on them."""
+    config = DistillConfig(teacher="t.pt", epochs=20, lr=3e-3, network=NetworkConfig(fc1=32, fc2=32),
+                           action_planes=True, **options)
+    torch.manual_seed(1)
+    student = ActorCritic(config.network, obs.shape[1:], config.task.v_max, config.task.w_max)
+    _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
+    with torch.no_grad():
+        return student.squash(student.distribution(torch.from_numpy(obs.astype(np.float32))).mean)[:, 1]
+
+
 def test_action_dropout_hides_the_command_planes_from_part_of_the_fit():
     """A copy task (the label's turn rate is the one in the command plane; the frame is noise): a student fitted
     with the planes always shown copies it, one fitted with most planes zeroed cannot; both judged with planes."""
@@ -62,16 +73,8 @@ def test_action_dropout_hides_the_command_planes_from_part_of_the_fit():
     obs = np.concatenate([rng.normal(0, 0.1, (256, 1, 27, 64)), np.full((256, 1, 27, 64), 0.5),
                           np.broadcast_to((w / 0.5)[:, None, None, None], (256, 1, 27, 64))], 1).astype(np.float16)
     actions = np.stack([np.full(256, 0.11), w], 1).astype(np.float32)
-    errors = {}
-    for dropout in (0.0, 0.9):
-        config = DistillConfig(teacher="t.pt", epochs=20, lr=3e-3, network=NetworkConfig(fc1=32, fc2=32),
-                               action_planes=True, action_dropout=dropout)
-        torch.manual_seed(1)
-        student = ActorCritic(config.network, (3, 27, 64), config.task.v_max, config.task.w_max)
-        _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
-        with torch.no_grad():
-            pred = student.squash(student.distribution(torch.from_numpy(obs.astype(np.float32))).mean)
-        errors[dropout] = float((pred[:, 1] - torch.from_numpy(w).float()).pow(2).mean())
+    turn = torch.from_numpy(w).float()
+    errors = {p: float((fitted_turns(obs, actions, action_dropout=p) - turn).pow(2).mean()) for p in (0.0, 0.9)}
     assert errors[0.0] < 0.5 * errors[0.9]
     with pytest.raises(Invalid, match="action_planes"):
         DistillConfig(teacher="t.pt", action_dropout=0.5)
@@ -245,15 +248,6 @@ def test_keyframe_weighting_moves_the_fit_towards_the_rare_frames_where_the_teac
     obs = np.concatenate([rng.normal(0, 0.01, (n, 1, 27, 64)), np.full((n, 1, 27, 64), 0.5),
                           np.zeros((n, 1, 27, 64))], 1).astype(np.float16)
     actions = np.stack([np.full(n, 0.11), np.where(turn, 0.45, 0.0)], 1).astype(np.float32)
-    mean_turn = {}
-    for weight in (0.0, 50.0):
-        config = DistillConfig(teacher="t.pt", epochs=20, lr=3e-3, network=NetworkConfig(fc1=32, fc2=32),
-                               action_planes=True, keyframe_weight=weight)
-        torch.manual_seed(1)
-        student = ActorCritic(config.network, (3, 27, 64), config.task.v_max, config.task.w_max)
-        _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
-        with torch.no_grad():
-            pred = student.squash(student.distribution(torch.from_numpy(obs.astype(np.float32))).mean)
-        mean_turn[weight] = float(pred[:, 1].mean())
+    mean_turn = {weight: float(fitted_turns(obs, actions, keyframe_weight=weight).mean()) for weight in (0.0, 50.0)}
     assert mean_turn[0.0] == pytest.approx(0.45 / 32, abs=0.03)
     assert mean_turn[50.0] == pytest.approx(16 * 41.5 * 0.45 / (16 * 41.5 + 496), abs=0.05)
