@@ -66,8 +66,8 @@ class DistillConfig:
     # keyframe weighting (Wen et al., ICML 2021, against copycat students): a frame's squared error weighs
     # 1 + keyframe_weight x |label - previous command|^2 (both scaled as the planes are), so the rare frames where
     # the teacher departs from what was just done (a stop and turn before a brick) are not drowned by the many where
-    # repeating the last command is right. Needs action_planes (the previous command is read from them); an
-    # episode's first frame (planes 0, 0) weighs 1. 0: off.
+    # repeating the last command is right. Needs action_planes (the previous command is read from them); planes 0, 0
+    # (an episode's first frame, or a standstill) weigh 1. The round's logged loss is then the weighted one. 0: off.
     keyframe_weight: float = 0.0
     validation_world: str = "procedural:validation"
     validation_episodes: int = 30
@@ -409,7 +409,7 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
 def keyframe_weights(obs: np.ndarray, target: torch.Tensor, keyframe_weight: float) -> torch.Tensor | None:
     """Each frame's weight in the fit with keyframe weighting (None without: a plain mean, as before): 1 +
     keyframe_weight x the squared distance of the (scaled) label from the previous command in the frame's last two
-    planes; 1 where those are both 0 (an episode's first frame)."""
+    planes; 1 where those are both 0 (an episode's first frame, which has no previous command, or a standstill)."""
     if keyframe_weight == 0:
         return None
     previous = torch.from_numpy(obs[:, -2:, 0, 0].astype(np.float32))
