@@ -234,6 +234,10 @@ def test_keyframe_weights_follow_the_labels_departure_from_the_previous_command(
     target = torch.tensor([[0.5, 0.0], [0.0, 1.0], [0.9, 0.5]])
     assert keyframe_weights(obs.astype(np.float16), target, 0.0) is None
     assert keyframe_weights(obs.astype(np.float16), target, 10.0).tolist() == pytest.approx([1.0, 1 + 10 * 1.25, 1.0])
+    # slowdown: only the speed's drop counts (the second frame stops from half speed: 0.5^2; a speed-up weighs 1)
+    assert keyframe_weights(obs.astype(np.float16), target, 10.0, "slowdown").tolist() == pytest.approx([1.0, 3.5, 1.0])
+    faster = torch.tensor([[1.0, 0.0], [1.0, 1.0], [0.9, 0.5]])
+    assert keyframe_weights(obs.astype(np.float16), faster, 10.0, "slowdown").tolist() == pytest.approx([1.0, 1.0, 1.0])
     with pytest.raises(Invalid, match="action_planes"):
         DistillConfig(teacher="t.pt", keyframe_weight=50)
 

@@ -69,6 +69,9 @@ class DistillConfig:
     # repeating the last command is right. Needs action_planes (the previous command is read from them); planes 0, 0
     # (an episode's first frame, or a standstill) weigh 1. The round's logged loss is then the weighted one. 0: off.
     keyframe_weight: float = 0.0
+    # what departs: `command` (the speed and the turn) or `slowdown` (only a drop of the speed below the previous
+    # one, the teacher's stop before an obstacle; its turn onsets keep weight 1 and the commitment the planes give)
+    keyframe_on: Literal["command", "slowdown"] = "command"
     validation_world: str = "procedural:validation"
     validation_episodes: int = 30
     validation_time_s: float = 180.0
@@ -381,7 +384,7 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
     torch.set_num_threads(config.threads)
     student.train()
     target = normalized(torch.from_numpy(actions), config.task)
-    weight = keyframe_weights(obs, target, config.keyframe_weight)
+    weight = keyframe_weights(obs, target, config.keyframe_weight, config.keyframe_on)
     n = len(obs)
     losses = []
     for _ in range(config.epochs):
@@ -406,15 +409,21 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
     return float(np.mean(losses))
 
 
-def keyframe_weights(obs: np.ndarray, target: torch.Tensor, keyframe_weight: float) -> torch.Tensor | None:
+def keyframe_weights(obs: np.ndarray, target: torch.Tensor, keyframe_weight: float,
+                     on: str = "command") -> torch.Tensor | None:
     """Each frame's weight in the fit with keyframe weighting (None without: a plain mean, as before): 1 +
     keyframe_weight x the squared distance of the (scaled) label from the previous command in the frame's last two
-    planes; 1 where those are both 0 (an episode's first frame, which has no previous command, or a standstill)."""
+    planes (`slowdown`: only the speed's drop below the previous one); 1 where those are both 0 (an episode's first
+    frame, which has no previous command, or a standstill)."""
     if keyframe_weight == 0:
         return None
     previous = torch.from_numpy(obs[:, -2:, 0, 0].astype(np.float32))
     fresh = (previous == 0).all(-1)
-    return torch.where(fresh, torch.ones(len(obs)), 1 + keyframe_weight * (target - previous).pow(2).sum(-1))
+    if on == "slowdown":
+        departure = (previous[:, 0] - target[:, 0]).clamp(min=0).pow(2)
+    else:
+        departure = (target - previous).pow(2).sum(-1)
+    return torch.where(fresh, torch.ones(len(obs)), 1 + keyframe_weight * departure)
 
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
