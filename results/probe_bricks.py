@@ -15,7 +15,6 @@ from pathlib import Path
 
 import numpy as np
 
-from depthnav.envs.spec import EnvSpec
 from depthnav.evaluation.evaluate import LearnedController, eval_spec, run_episode
 from depthnav.rl import checkpoint as ckpt
 from depthnav.rl.checkpoint import load_policy

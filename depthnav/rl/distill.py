@@ -410,7 +410,7 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
 
 
 def keyframe_weights(obs: np.ndarray, target: torch.Tensor, keyframe_weight: float,
-                     on: str = "command") -> torch.Tensor | None:
+                     on: Literal["command", "slowdown"] = "command") -> torch.Tensor | None:
     """Each frame's weight in the fit with keyframe weighting (None without: a plain mean, as before): 1 +
     keyframe_weight x the squared distance of the (scaled) label from the previous command in the frame's last two
     planes (`slowdown`: only the speed's drop below the previous one); 1 where those are both 0 (an episode's first
