@@ -193,7 +193,7 @@ def eval_(
     video: Annotated[Optional[Path], typer.Option(help="GIF/MP4 of the first episode: depth input and top-down view")] = None,
     replay: Annotated[Optional[Path], typer.Option(help="shadow mode: run an export on recorded frames (.npz)")] = None,
     export_dir: Annotated[Optional[Path], typer.Option("--export", help="export folder for --replay")] = None,
-    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task config, e.g. preprocess.inpaint=false")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task/safety config, e.g. preprocess.inpaint=false")] = None,
     workers: Annotated[int, typer.Option(min=1, help="processes to spread the episodes over (results identical to 1)")] = 1,
     sim: Annotated[str, typer.Option(help="simulation backend: pybullet (the reference) | fast (ray casting)")] = "pybullet",
 ) -> None:
@@ -215,7 +215,7 @@ def eval_(
     if set_:
         config = ev.override(config, set_)
     spec = ev.eval_spec(config, world, time_limit, sim)
-    controller = ev.make_controller(policy, spec, model, stochastic)
+    controller = ev.make_controller(policy, spec, model, stochastic, config)
     recorder = None
     if video is not None:
         from .evaluation.video import EpisodeRecorder

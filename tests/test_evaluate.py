@@ -173,11 +173,13 @@ def test_eval_bad_input(tmp_path, monkeypatch):
     assert result.exit_code == 2 and "no checkpoint" in result.output
 
 
-def test_eval_set_overrides_the_sensor_pipeline_or_task(tmp_path):
-    cfg = ev.override(None, ["preprocess.inpaint=false", "task.v_max=0.1"])
-    assert cfg.preprocess.inpaint is False and cfg.task.v_max == 0.1
+def test_eval_set_overrides_the_sensor_pipeline_task_or_safety_stop(tmp_path):
+    cfg = ev.override(None, ["preprocess.inpaint=false", "task.v_max=0.1", "safety.stop_m=0.4"])
+    assert cfg.preprocess.inpaint is False and cfg.task.v_max == 0.1 and cfg.safety.stop_m == 0.4
     result = runner.invoke(app, ["eval", "--policy", "map", "--world", "maze", "--episodes", "1", "--set", "network.fc1=3"])
-    assert result.exit_code == 2 and "expected camera.*, preprocess.* or task.*" in result.output
+    assert result.exit_code == 2 and "expected camera.*, preprocess.*, task.* or safety.*" in result.output
+    result = runner.invoke(app, ["eval", "--policy", "map", "--world", "maze", "--episodes", "1", "--set", "safety.stop_m=-1"])
+    assert result.exit_code == 2 and "safety.stop_m: must be in [0, 2] m" in result.output
     result = runner.invoke(app, ["eval", "--policy", "map", "--world", "maze", "--episodes", "1", "--set", "task.v_max=9"])
     assert result.exit_code == 2 and "task.v_max: must be in (0, 0.22]" in result.output
 

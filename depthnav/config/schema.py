@@ -219,6 +219,20 @@ class ObservationConfig:
 
 
 @dataclass(frozen=True)
+class SafetyConfig:
+    """The safety stop between a depth policy and the motors, in evaluation and on the robot (runtime/safety.py):
+    a turn in place while at least `pixels` obstacle pixels ahead read nearer than `stop_m`. Not used while
+    training or collecting (the policy learns without it). stop_m 0: off."""
+
+    stop_m: float = 0.0
+    pixels: int = 3
+
+    def __post_init__(self) -> None:
+        check(0 <= self.stop_m <= 2.0, "stop_m", f"must be in [0, 2] m (0: off), got {self.stop_m}")
+        check(self.pixels >= 1, "pixels", f"must be >= 1, got {self.pixels}")
+
+
+@dataclass(frozen=True)
 class PPOConfig:
     """PPO hyperparameters; defaults are the paper's Table 1."""
 
@@ -376,9 +390,12 @@ class RunConfig:
     preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
     observation: ObservationConfig = field(default_factory=ObservationConfig)
+    safety: SafetyConfig = field(default_factory=SafetyConfig)
 
     def __post_init__(self) -> None:
         check(len(self.stages) >= 1, "stages", "needs at least one stage")
+        check(self.safety.stop_m == 0 or self.observation.kind == "depth", "safety.stop_m",
+              "reads the depth frame: a ranges teacher has none (0: off)")
         rows = round(self.camera.height * (self.preprocess.scale if self.preprocess.resize else 1))
         check(not self.preprocess.crop or self.preprocess.keep_rows < rows, "preprocess.keep_rows",
               f"must be < {rows} (the resized image height), got {self.preprocess.keep_rows}")

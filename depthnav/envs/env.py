@@ -40,6 +40,7 @@ from ..config.schema import CameraConfig, ObservationConfig, PreprocessConfig, T
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..sim.fastsim import FastCamera, FastRobot, nearest_class
 from ..runtime.history import History, scaled_command, with_action_planes
+from ..runtime.safety import floor_depth
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
 from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
@@ -47,6 +48,12 @@ from ..sim.worldgen import GeneratorConfig, generate, split_of
 
 SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
+
+
+def frame_floor_depth(camera: CameraConfig, preprocess: PreprocessConfig) -> np.ndarray:
+    """The planar depth at which each row of the pipeline's output frame sees the flat floor (runtime/safety.py)."""
+    return floor_depth(pipeline_params(camera, preprocess), camera.height, camera.vfov_deg, camera.tilt_deg,
+                       camera.mount_height_m)
 
 
 def pipeline_params(camera: CameraConfig, preprocess: PreprocessConfig) -> PipelineParams:

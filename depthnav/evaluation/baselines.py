@@ -19,7 +19,8 @@ import math
 import numpy as np
 
 from ..config.schema import CameraConfig, PreprocessConfig, TaskConfig
-from ..runtime.preprocess import gray_to_depth
+from ..envs.env import frame_floor_depth, pipeline_params
+from ..runtime.safety import FLOOR_FRACTION, frame_depth
 from ..sim.robot import RADIUS_M
 from ..sim.worlds import MAP_RES_M, World, clearance_map
 
@@ -31,26 +32,16 @@ class ReactiveController:
 
     def __init__(self, camera: CameraConfig, preprocess: PreprocessConfig, task: TaskConfig, sectors: int = 7):
         self.task, self.pre, self.sectors = task, preprocess, sectors
-        self.gray_max = camera.gray_max_m
-        rows = round(camera.height * preprocess.scale) if preprocess.resize else camera.height
-        keep = preprocess.keep_rows if preprocess.crop else rows
-        fy = (rows / 2) / math.tan(math.radians(camera.vfov_deg) / 2)
-        below = (np.arange(keep) + 0.5 - rows / 2) / fy  # tan of each row's ray angle below the optical axis
-        tilt = math.radians(camera.tilt_deg)
-        drop = math.sin(tilt) + below * math.cos(tilt)  # downward component of the ray (planar z = 1)
-        with np.errstate(divide="ignore"):
-            floor = np.where(drop > 0, camera.mount_height_m / np.maximum(drop, 1e-9), np.inf)
-        self.floor_depth = floor[:, None]  # planar depth at which each row would see the floor
+        self.params = pipeline_params(camera, preprocess)
+        self.floor_depth = frame_floor_depth(camera, preprocess)
         self.turn = 0.0
 
     def reset(self, env) -> None:
         self.turn = 0.0
 
     def act(self, obs: np.ndarray, env=None) -> np.ndarray:
-        img = obs[0]
-        gray = (img * self.pre.std + self.pre.mean) * 255 if self.pre.normalize else img
-        depth = gray_to_depth(gray, self.gray_max, self.pre.encoding)
-        obstacle = (depth < 0.85 * self.floor_depth) & (depth > 0)
+        depth = frame_depth(obs[0], self.params)
+        obstacle = (depth < FLOOR_FRACTION * self.floor_depth) & (depth > 0)
         near = np.where(obstacle, depth, np.inf)
         clearance = np.array([np.min(s) for s in np.array_split(near, self.sectors, axis=1)])
         clearance = np.minimum(clearance, 4.0)

@@ -17,9 +17,10 @@ import numpy as np
 
 from ..data import data_dir
 from ..config.schema import RunConfig, StageConfig
-from ..envs.env import DepthNavEnv
+from ..envs.env import DepthNavEnv, frame_floor_depth, pipeline_params
 from ..envs.spec import EnvSpec
 from ..errors import CheckpointError
+from ..runtime.safety import SafetyStop
 from ..sim.worlds import OBSTACLE_CLASSES, WALL
 
 CHECKPOINTS = data_dir("checkpoints")
@@ -37,18 +38,30 @@ class Controller(Protocol):
 
 
 class LearnedController:
-    """The trained actor: Gaussian means (deterministic) unless stochastic."""
+    """The trained actor: Gaussian means (deterministic) unless stochastic; behind its safety stop, if it has one."""
 
     name = "learned"
 
-    def __init__(self, policy, stochastic: bool = False):
-        self.policy, self.stochastic = policy, stochastic  # picklable: eval --workers sends it to each process
+    def __init__(self, policy, stochastic: bool = False, safety: SafetyStop | None = None):
+        # picklable: eval --workers sends it to each process
+        self.policy, self.stochastic, self.safety = policy, stochastic, safety
 
     def reset(self, env: DepthNavEnv) -> None:
-        pass
+        if self.safety:
+            self.safety.reset()
 
     def act(self, obs: np.ndarray, env: DepthNavEnv) -> np.ndarray:
-        return self.policy.act_one(obs, deterministic=not self.stochastic)  # policy.act would also run the critic
+        action = self.policy.act_one(obs, deterministic=not self.stochastic)  # policy.act would also run the critic
+        return self.safety.command(obs[0], action) if self.safety else action  # obs[0]: the newest frame
+
+
+def safety_stop(config: RunConfig) -> SafetyStop | None:
+    """The safety stop a depth policy's config asks for (runtime/safety.py), or None (stop_m 0, or a ranges policy)."""
+    if config.safety.stop_m <= 0 or config.observation.kind != "depth":
+        return None
+    cam, pre = config.camera, config.preprocess
+    return SafetyStop(config.safety.stop_m, config.safety.pixels, pipeline_params(cam, pre), frame_floor_depth(cam, pre),
+                      config.task.w_max)
 
 
 @dataclass
@@ -163,19 +176,21 @@ def eval_spec(config: RunConfig | None, world: str, time_limit_s: float, sim: st
 
 
 def override(config: RunConfig | None, items: list[str]) -> RunConfig:
-    """Eval-time --set overrides of the sensor, pipeline or task (never the network)."""
+    """Eval-time --set overrides of the sensor, pipeline, task or safety stop (never the network)."""
     from ..config.strictyaml import apply_overrides, build, to_dict
 
     data = to_dict(config) if config else {"stages": [{"name": "eval", "world": "maze", "max_steps": 1}]}
-    apply_overrides(data, items, "--set", sections=("camera", "preprocess", "task"))
+    apply_overrides(data, items, "--set", sections=("camera", "preprocess", "task", "safety"))
     return build(RunConfig, data, "--set")
 
 
-def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = False) -> Controller:
+def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = False,
+                    config: RunConfig | None = None) -> Controller:
+    """A controller of `kind`; a learned one gets the safety stop its (possibly overridden) config asks for."""
     from .baselines import GoalFieldExpert, MapPlanner, ReactiveController
 
     if kind == "learned":
-        return LearnedController(policy, stochastic)
+        return LearnedController(policy, stochastic, safety_stop(config) if config else None)
     if kind == "reactive":
         return ReactiveController(spec.camera, spec.preprocess, spec.task)
     if kind == "expert":

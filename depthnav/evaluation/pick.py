@@ -13,7 +13,7 @@ from typing import Any, Callable
 from ..errors import ConfigError
 from ..rl.checkpoint import atomic_write, load_policy
 from ..sim.worldgen import check_world, split_of
-from .evaluate import LearnedController, eval_spec, evaluate, results_json, summarize
+from .evaluate import LearnedController, eval_spec, evaluate, results_json, safety_stop, summarize
 
 HELD_OUT = ("unseen", "procedural:test")
 
@@ -38,7 +38,7 @@ def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: in
         if progress:
             progress(path)
         spec = eval_spec(config, world, time_limit_s, sim)
-        results, timing = evaluate(spec, LearnedController(policy), episodes, seed, workers=workers)
+        results, timing = evaluate(spec, LearnedController(policy, safety=safety_stop(config)), episodes, seed, workers=workers)
         report = summarize(results, {"checkpoint": str(path), "world": world, "seed": seed, "sim": sim, **timing})
         reports.append({**report, "per_episode": results_json(results)})  # every episode, as eval --json writes them
     best = min(range(len(reports)), key=lambda i: (-reports[i]["success_rate"], reports[i]["collision_rate"], i))

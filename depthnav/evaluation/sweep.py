@@ -157,7 +157,7 @@ def run_trial(config: SweepConfig, trial: Trial, out: str) -> dict:
 
 def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
     from ..rl.checkpoint import load_policy
-    from .evaluate import LearnedController, eval_spec, evaluate, summarize
+    from .evaluate import LearnedController, eval_spec, evaluate, safety_stop, summarize
 
     run_dir = folder / "run"
     workers = max(1, int(config.cpus_per_trial))
@@ -166,7 +166,7 @@ def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
     evals = {}
     for world in config.eval.worlds:
         spec = eval_spec(run_config, world, config.eval.time_limit_s)
-        results, timing = evaluate(spec, LearnedController(policy), config.eval.episodes, _eval_seed(world), workers=workers)
+        results, timing = evaluate(spec, LearnedController(policy, safety=safety_stop(run_config)), config.eval.episodes, _eval_seed(world), workers=workers)
         report = summarize(results, {"world": world, **timing})
         evals[world] = {k: report[k] for k in ("success_rate", "success_ci95", "collision_rate", "timeout_rate")}
     return {**record, "eval": evals}

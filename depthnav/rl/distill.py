@@ -33,7 +33,7 @@ import yaml
 
 from . import checkpoint as ckpt
 from ..config.schema import (CameraConfig, GeneratorConfig, NetworkConfig, ObservationConfig, PreprocessConfig, RunConfig,
-                     StageConfig, TaskConfig)
+                     SafetyConfig, StageConfig, TaskConfig)
 from ..errors import CheckpointError, ConfigError, RunDirError
 from ..envs.spec import EnvSpec
 from .policy import ActorCritic
@@ -84,6 +84,9 @@ class DistillConfig:
     preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
     generator: Optional[GeneratorConfig] = None
+    # the student's safety stop in its validation checks, its eval and export (runtime/safety.py); never in
+    # collection, where the teacher's labels must answer the student's own states
+    safety: SafetyConfig = field(default_factory=SafetyConfig)
 
     def __post_init__(self) -> None:
         check(self.rounds >= 1, "rounds", f"must be >= 1, got {self.rounds}")
@@ -112,7 +115,8 @@ class DistillConfig:
         observation = ObservationConfig(history=teacher_obs.history, history_stride=teacher_obs.history_stride,
                                         action_planes=self.action_planes)
         return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera, observation=observation,
-                         preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps))
+                         preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps),
+                         safety=self.safety)
 
 
 def load_distill_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> DistillConfig:
@@ -242,10 +246,11 @@ def _env(config: DistillConfig, world: str, teacher, train: bool):
 
 def _validate(config: DistillConfig, student: ActorCritic, student_config: RunConfig) -> list[str]:
     """Outcomes of the student on the validation episodes (seeds 0.., deterministic, the same every round)."""
-    from ..evaluation.evaluate import LearnedController, eval_spec, evaluate
+    from ..evaluation.evaluate import LearnedController, eval_spec, evaluate, safety_stop
 
     spec = eval_spec(student_config, config.validation_world, config.validation_time_s, config.sim)
-    results, _ = evaluate(spec, LearnedController(student), config.validation_episodes, seed=0, workers=config.workers)
+    results, _ = evaluate(spec, LearnedController(student, safety=safety_stop(student_config)), config.validation_episodes,
+                          seed=0, workers=config.workers)
     return [r.outcome for r in results]
 
 

@@ -112,6 +112,8 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "history": {"frames": config.observation.history, "stride": config.observation.history_stride},
         # then, if true, two constant planes: the previous command's v / v_max and w / w_max (history.py)
         "action_planes": config.observation.action_planes,
+        # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off
+        "safety": dataclasses.asdict(config.safety),
         "source": {"checkpoint": str(checkpoint), "sha256": sha256(checkpoint)},
     }
     return json.loads(json.dumps(contract))  # exactly what contract.json will hold (tuples become lists)

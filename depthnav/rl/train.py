@@ -199,12 +199,12 @@ class Trainer:
         target, pr = stage.target, self.progress
         if target is None or target.metric != "validation_success" or pr.update % target.every_updates != 0:
             return
-        from ..evaluation.evaluate import LearnedController, eval_spec, evaluate
+        from ..evaluation.evaluate import LearnedController, eval_spec, evaluate, safety_stop
 
         torch.set_num_threads(1)
         self.policy.eval()
         spec = eval_spec(self.config, target.world, target.time_limit_s, stage.sim)
-        results, _ = evaluate(spec, LearnedController(self.policy), target.episodes, seed=0)
+        results, _ = evaluate(spec, LearnedController(self.policy, safety=safety_stop(self.config)), target.episodes, seed=0)
         pr.validation = float(np.mean([r.outcome == "success" for r in results]))
         self.write_row({"kind": "validation", "stage": stage.name, "update": pr.update, "step": pr.step,
                         "validation_success": round(pr.validation, 4)})

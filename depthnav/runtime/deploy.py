@@ -12,6 +12,8 @@ A policy trained with temporal context (contract "history") gets the same stack 
 env built in training: the Navigator keeps them (depthnav.runtime.history), one frame per control step; call
 `reset()` when the robot starts a new run. A policy with the previous command as input (contract
 "action_planes") gets the command this Navigator returned last, as the env gave it the one it executed last.
+A contract with a safety stop ("safety", runtime/safety.py) has it override the model's command while an
+obstacle ahead reads nearer than its stop distance, as in evaluation; that command is then the one returned.
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import onnxruntime as ort
 from ..errors import FrameError, RunDirError
 from .history import History, with_action_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
+from .safety import SafetyStop, floor_depth
 
 CONTRACT = "contract.json"
 CONTRACT_SCHEMA = "depthnav.export"
@@ -81,6 +84,7 @@ class Navigator:
         self.action_planes = bool(contract.get("action_planes", False))  # contracts before it: frames only
         self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start
         self.last_observation: np.ndarray | None = None
+        self.safety = safety_stop(contract, q)
 
     @classmethod
     def from_export(cls, folder: str | Path, quantized: bool = False, threads: int = 1) -> "Navigator":
@@ -90,6 +94,8 @@ class Navigator:
         """Forget the recent frames and the last command (a new run starts)."""
         self.history.ring.clear()
         self.command = np.zeros(2, np.float32)
+        if self.safety:
+            self.safety.reset()
 
     def observe(self, frame: np.ndarray) -> np.ndarray:
         """Check a raw frame, preprocess it and stack it with the recent ones (and the last command's planes, if
@@ -117,8 +123,21 @@ class Navigator:
             self.command = np.zeros(2, np.float32)
             raise
         out = self.session.run(None, {self.input_name: self.last_observation})[0][0]
-        self.command = np.clip(out, self.low, self.high).astype(np.float32)
+        command = np.clip(out, self.low, self.high).astype(np.float32)
+        if self.safety:  # on the newest frame, as the eval controller does
+            command = self.safety.command(self.last_observation[0, 0], command)
+        self.command = command
         return float(self.command[0]), float(self.command[1])
+
+
+def safety_stop(contract: dict[str, Any], params: PipelineParams) -> SafetyStop | None:
+    """The contract's safety stop (runtime/safety.py), or None: off, or a contract that predates it."""
+    stop = contract.get("safety") or {}
+    if stop.get("stop_m", 0) <= 0:
+        return None
+    cam = contract["camera"]
+    floor = floor_depth(params, cam["height"], cam["vfov_deg"], cam["tilt_down_deg"], cam["mount_height_m"])
+    return SafetyStop(stop["stop_m"], stop["pixels"], params, floor, contract["limits"]["w_max"])
 
 
 def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,128 @@
+"""The safety stop (runtime/safety.py): what it lets through, when it turns, which way, and that the env's eval
+controller and the torch-free Navigator run it alike."""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+import torch
+
+from depthnav.config.schema import CameraConfig, PreprocessConfig, RunConfig, SafetyConfig, StageConfig
+from depthnav.envs.env import frame_floor_depth, pipeline_params
+from depthnav.envs.spec import EnvSpec
+from depthnav.evaluation.evaluate import LearnedController, run_episode, safety_stop
+from depthnav.rl import checkpoint as ckpt
+from depthnav.rl.export import export
+from depthnav.rl.policy import ActorCritic
+from depthnav.runtime.deploy import Navigator
+from depthnav.runtime.preprocess import Pipeline, depth_to_gray, normalize
+from depthnav.runtime.safety import floor_depth
+
+PRE = PreprocessConfig(encoding="log")  # the shipped student's grayscale
+CONFIG = RunConfig(stages=(StageConfig(name="a", world="corridor", max_steps=1),), preprocess=PRE,
+                   safety=SafetyConfig(stop_m=0.4))
+W_MAX = CONFIG.task.w_max
+
+
+def frame(depth_m: np.ndarray) -> np.ndarray:
+    """The pipeline's output for a clean depth image already at its size (27 x 64)."""
+    q = pipeline_params(CONFIG.camera, PRE)
+    return normalize(depth_to_gray(depth_m, q.gray_max_m, q.encoding, q.near_m), q.mean, q.std)
+
+
+def floor_scene() -> np.ndarray:
+    """What the camera sees over an empty floor: the floor's depth on each row below the horizon, far above it."""
+    return np.minimum(np.broadcast_to(frame_floor_depth(CONFIG.camera, PRE), (27, 64)), 7.0).astype(np.float32)
+
+
+def with_brick(scene: np.ndarray, depth_m: float, cols: slice = slice(28, 37)) -> np.ndarray:
+    scene = scene.copy()
+    scene[19:27, cols] = depth_m  # a low brick's face fills the lowest rows of the crop
+    return scene
+
+
+def test_it_lets_the_floor_and_far_obstacles_through_and_turns_before_a_near_one():
+    stop = safety_stop(CONFIG)
+    drive = np.array([0.2, 0.3], np.float32)
+    assert stop.command(frame(floor_scene()), drive) is drive
+    assert stop.command(frame(with_brick(floor_scene(), 0.6)), drive) is drive  # beyond stop_m
+    assert stop.command(frame(with_brick(floor_scene(), 0.3, slice(0, 10))), drive) is drive  # not ahead
+    # near and ahead: a turn in place, the way the policy was turning, kept while the brick is there
+    assert stop.command(frame(with_brick(floor_scene(), 0.3)), drive).tolist() == [0.0, W_MAX]
+    assert stop.command(frame(with_brick(floor_scene(), 0.3)), -drive).tolist() == [0.0, W_MAX]
+    assert stop.command(frame(floor_scene()), -drive) is not None and stop.turn == 0.0  # clear: released
+    # a policy going straight is turned toward the more open half: here a wall near on the left
+    scene = with_brick(floor_scene(), 0.3)
+    scene[:19, :24] = 0.8
+    assert stop.command(frame(scene), np.array([0.2, 0.0], np.float32)).tolist() == [0.0, -W_MAX]
+
+
+def test_a_few_pixels_of_noise_do_not_stop_it():
+    stop = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, pixels=3)))
+    scene = floor_scene()
+    scene[20, 30:32] = 0.3  # two near pixels
+    drive = np.array([0.2, 0.0], np.float32)
+    assert stop.command(frame(scene), drive) is drive
+    scene[21, 30] = 0.3
+    assert stop.command(frame(scene), drive)[0] == 0.0
+
+
+def test_it_is_off_by_default_and_refused_for_a_ranges_policy():
+    from depthnav.config.schema import ObservationConfig
+    from depthnav.config.strictyaml import Invalid
+
+    assert safety_stop(replace(CONFIG, safety=SafetyConfig())) is None
+    with pytest.raises(Invalid, match="depth frame"):
+        RunConfig(stages=CONFIG.stages, observation=ObservationConfig(kind="ranges"), safety=SafetyConfig(stop_m=0.4))
+
+
+class Straight:
+    """A 'policy' that drives straight ahead at full speed whatever it sees."""
+
+    def act_one(self, obs, deterministic=True):
+        return np.array([CONFIG.task.v_max, 0.0], np.float32)
+
+
+def test_in_the_env_it_turns_a_straight_driver_away_from_what_it_would_hit():
+    spec = EnvSpec("corridor", CONFIG.camera, PRE, replace(CONFIG.task, max_episode_steps=300), train=False, sim="fast")
+    env = spec.make()
+    try:
+        for seed in range(3):
+            blind = run_episode(env, LearnedController(Straight()), seed)
+            guarded = LearnedController(Straight(), safety=safety_stop(CONFIG))
+            result = run_episode(env, guarded, seed)
+            assert blind.outcome == "collision"
+            assert guarded.safety.fired > 0
+            assert result.outcome != "collision" or result.steps > blind.steps
+    finally:
+        env.close()
+
+
+def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_does(tmp_path):
+    torch.manual_seed(0)
+    policy = ActorCritic(CONFIG.network, (1, 27, 64), CONFIG.task.v_max, W_MAX)
+    path = tmp_path / "policy.pt"
+    ckpt.save(path, ckpt.policy_payload(policy, CONFIG))
+    contract = export(path, tmp_path / "export", frames=4, int8=False)
+    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3}
+    nav = Navigator.from_export(tmp_path / "export")
+    controller = LearnedController(policy, safety=safety_stop(CONFIG))
+    # raw 640 x 360 frames in millimetres: an empty floor, and a box face 0.3 m ahead in the lower middle
+    params = pipeline_params(CONFIG.camera, PRE)
+    full = floor_depth(replace(params, resize=False, crop=False), 360, CONFIG.camera.vfov_deg, CONFIG.camera.tilt_deg,
+                       CONFIG.camera.mount_height_m)
+    empty = (np.minimum(np.broadcast_to(full, (360, 640)), 7.0) * 1000).astype(np.uint16)
+    boxed = empty.copy()
+    boxed[180:270, 260:380] = 300
+    pipeline = Pipeline(replace(params, noise=False))
+    for raw, stops in ((empty, False), (boxed, True), (boxed, True), (empty, False)):
+        got = np.array(nav.act(raw))
+        obs = nav.last_observation[0]
+        expected = controller.act(obs, None)
+        assert np.abs(got - expected).max() <= 1e-5
+        assert (got[0] == 0.0 and abs(got[1]) == W_MAX) == stops
+        assert np.allclose(obs[0], pipeline(raw / 1000.0)[0], atol=1e-5)
+    old = {k: v for k, v in contract.items() if k != "safety"}  # a contract written before the stop: none
+    assert Navigator(old, tmp_path / "export").safety is None
