@@ -255,6 +255,7 @@ def pick(
     sim: Annotated[str, typer.Option(help="pybullet (the reference) | fast")] = "pybullet",
     time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write every candidate's report and the pick")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="a safety stop for every candidate, kept in the copy's config, e.g. safety.stop_m=0.4")] = None,
 ) -> None:
     """Evaluate candidates on identical validation episodes; copy the best (success, then fewest collisions) to --out."""
     from .evaluation.pick import pick as run
@@ -262,7 +263,7 @@ def pick(
     _check_sim(sim)
     with console.status("picking ..") as status:
         result = run(checkpoints, out, world, episodes, seed, workers, sim, time_limit,
-                     lambda path: status.update(f"evaluating {path} on {episodes} episodes of {world} ..."))
+                     lambda path: status.update(f"evaluating {path} on {episodes} episodes of {world} ..."), set_ or [])
     for r in result["candidates"]:
         lo, hi = r["success_ci95"]
         console.print(f"{r['checkpoint']}: success {r['success_rate']:.1%} ({lo:.1%}-{hi:.1%}), collisions "

@@ -234,6 +234,17 @@ def test_pick_copies_the_best_on_validation_and_refuses_held_out_worlds(tmp_path
     (tmp_path / "bad.pt").write_bytes(b"")
     result = runner.invoke(app, ["pick", str(paths[0]), str(tmp_path / "bad.pt"), "--out", str(tmp_path / "x.pt"), "--world", "maze"])
     assert result.exit_code == 2 and "bad.pt" in result.output and not (tmp_path / "x.pt").exists()
+    # behind a safety stop: every candidate drives with it and the copy keeps it in its config, weights untouched
+    result = runner.invoke(app, [*args[:3], "--out", str(tmp_path / "safe.pt"), *args[5:], "--set", "safety.stop_m=0.5"])
+    assert result.exit_code == 0, result.output
+    r = json.loads(report.read_text())
+    assert r["overrides"] == ["safety.stop_m=0.5"] and r["candidates"][0]["overrides"] == ["safety.stop_m=0.5"]
+    safe, safe_config, _ = ckpt.load_policy(tmp_path / "safe.pt")
+    source, source_config, _ = ckpt.load_policy(Path(r["picked"]))
+    assert safe_config.safety.stop_m == 0.5 and source_config.safety.stop_m == 0.0
+    assert all(torch.equal(a, b) for a, b in zip(safe.state_dict().values(), source.state_dict().values()))
+    result = runner.invoke(app, [*args[:3], "--out", str(tmp_path / "y.pt"), *args[5:], "--set", "task.v_max=0.1"])
+    assert result.exit_code == 2 and "safety.* KEY=VALUE" in result.output and not (tmp_path / "y.pt").exists()
 
 
 def test_the_learned_controller_acts_as_policy_act_without_the_critic():
