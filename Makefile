@@ -25,7 +25,10 @@ test: $(STAMP)
 # that does better on 200 validation episodes (seeds 60-259, the fast backend: depthnav pick, ~4 min each; 60
 # episodes flattered every pick by up to 10 points) is runs/student.pt. Every part resumes if interrupted (make
 # train again); the teacher's best_validation.pt (picked over latest.pt on 60 validation episodes) is distilled.
+# The pick drives both students behind the safety stop (runtime/safety.py, chosen on validation: STOP_M) and the
+# picked file keeps it in its config, so eval and export apply it.
 SEEDS := 0 1
+STOP_M := 0.4
 train: $(STAMP)
 	if ! grep -qs '"finished": true' runs/teacher/summary.json; then \
 		if test -d runs/teacher; then $(BIN)/depthnav resume runs/teacher; \
@@ -38,7 +41,7 @@ train: $(STAMP)
 			--teacher runs/teacher/checkpoints/best_validation.pt || exit 1; fi; \
 	done
 	test -f runs/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),runs/student-seed$(s)/student.pt) \
-		--out runs/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --json runs/pick.json
+		--out runs/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --json runs/pick.json
 
 # The paper's method as the paper states it (pure PPO from depth, Table 1 values): hours on 2 cores.
 train-paper: $(STAMP)
