@@ -31,7 +31,7 @@ class ReactiveController:
     name = "reactive"
 
     def __init__(self, camera: CameraConfig, preprocess: PreprocessConfig, task: TaskConfig, sectors: int = 7):
-        self.task, self.pre, self.sectors = task, preprocess, sectors
+        self.task, self.sectors = task, sectors
         self.params = pipeline_params(camera, preprocess)
         self.floor_depth = frame_floor_depth(camera, preprocess)
         self.turn = 0.0
