@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 import torch
 
-from depthnav.config.schema import CameraConfig, PreprocessConfig, RunConfig, SafetyConfig, StageConfig
+from depthnav.config.schema import PreprocessConfig, RunConfig, SafetyConfig, StageConfig
 from depthnav.envs.env import frame_floor_depth, pipeline_params
 from depthnav.envs.spec import EnvSpec
 from depthnav.evaluation.evaluate import LearnedController, run_episode, safety_stop
@@ -52,7 +52,8 @@ def test_it_lets_the_floor_and_far_obstacles_through_and_turns_before_a_near_one
     # near and ahead: a turn in place, the way the policy was turning, kept while the brick is there
     assert stop.command(frame(with_brick(floor_scene(), 0.3)), drive).tolist() == [0.0, W_MAX]
     assert stop.command(frame(with_brick(floor_scene(), 0.3)), -drive).tolist() == [0.0, W_MAX]
-    assert stop.command(frame(floor_scene()), -drive) is not None and stop.turn == 0.0  # clear: released
+    back = -drive
+    assert stop.command(frame(floor_scene()), back) is back and stop.turn == 0.0  # clear: released
     # a policy going straight is turned toward the more open half: here a wall near on the left
     scene = with_brick(floor_scene(), 0.3)
     scene[:19, :24] = 0.8

@@ -56,8 +56,9 @@ class LearnedController:
 
 
 def safety_stop(config: RunConfig) -> SafetyStop | None:
-    """The safety stop a depth policy's config asks for (runtime/safety.py), or None (stop_m 0, or a ranges policy)."""
-    if config.safety.stop_m <= 0 or config.observation.kind != "depth":
+    """The safety stop a policy's config asks for (runtime/safety.py), or None at stop_m 0 (RunConfig refuses a
+    stop for a ranges policy)."""
+    if config.safety.stop_m <= 0:
         return None
     cam, pre = config.camera, config.preprocess
     return SafetyStop(config.safety.stop_m, config.safety.pixels, pipeline_params(cam, pre), frame_floor_depth(cam, pre),
