@@ -1,6 +1,6 @@
 """depthnav sweep on a real Ray: a local 2 rows x 2 seeds sweep, kill-and-rerun, bad sweep files, and a
 two-node cluster on loopback (`ray start --head` plus a second `ray start --address`) that loses a node
-mid-sweep."""
+mid-sweep. The last two (Ray kills, ~3 min together) are in the slow suite (`pytest -m slow`)."""
 
 from __future__ import annotations
 
@@ -134,6 +134,8 @@ def _interrupted_but_checkpointed(out: Path) -> list[Path]:
             and json.loads((d / "run/summary.json").read_text() if (d / "run/summary.json").exists() else '{"steps": 0}')]
 
 
+# slow suite: ~110 s here; the default suite's local sweep test covers a sweep and a rerun that redoes nothing
+@pytest.mark.slow
 def test_a_killed_sweep_reruns_only_unfinished_trials_from_their_checkpoints(tmp_path):
     # one trial at a time; a long enough budget that a trial is caught between checkpoints
     path = write_sweep(tmp_path, steps=1024, extra="cpus_per_trial: 2\n")
@@ -184,6 +186,8 @@ def _raylets() -> list[int]:
     return [int(pid) for pid in out]
 
 
+# slow suite: ~70 s here, two Ray nodes on loopback
+@pytest.mark.slow
 def test_a_two_node_sweep_uses_both_nodes_and_survives_losing_one(tmp_path, two_node_cluster):
     address, second_raylet = two_node_cluster
     path = write_sweep(tmp_path, steps=1024)

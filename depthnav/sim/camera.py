@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 
-import cv2
+import numba
 import numpy as np
 from .quiet_pybullet import p
 
@@ -65,37 +65,60 @@ class DepthCamera:
 
 def apply_artefacts(depth: np.ndarray, mask: np.ndarray | None, special: np.ndarray, camera: CameraConfig,
                     rng: np.random.Generator) -> np.ndarray:
-    """The D455's failure modes on a clean depth frame; returns a new frame with 0 where data is missing."""
+    """The D455's failure modes on a clean depth frame; returns a new frame with 0 where data is missing.
+
+    The random draws are numpy's, in a fixed order (noise, edge band, dark surfaces), so that a seed gives the
+    same frames on either backend; the per-pixel work is one compiled pass (`_artefacts`), as a dozen small
+    numpy operations on a 64x36 frame cost more in call overhead than in arithmetic."""
     art: ArtefactConfig = camera.artefacts
-    out = depth.copy()
-    holes = np.zeros(depth.shape, bool)
-    if art.noise:
-        out += rng.standard_normal(depth.shape, dtype=np.float32) * (art.noise_coeff * depth * depth)
-    if art.range_holes:
-        holes |= (depth < camera.min_range_m) | (depth > camera.max_range_m)
-    if art.edge_dropout and art.edge_band_px > 0:
-        holes |= _edge_band(depth, art, depth.shape[1] / camera.width, rng)
-    if art.surface_holes and mask is not None and special.size:
-        on_special = np.isin(mask, special)
-        holes |= on_special & (rng.random(depth.shape) < art.surface_hole_prob)
-    out[holes] = 0.0
+    shape = depth.shape
+    none = np.zeros((0, 0), np.float32)
+    noise = rng.standard_normal(shape, dtype=np.float32) if art.noise else none
+    edges = art.edge_dropout and art.edge_band_px > 0
+    # the band is edge_band_px wide at 640 px; at lower resolutions it is a dilation of round(band) pixels, or,
+    # under one pixel, a drop of each edge pixel with probability `band`
+    band = art.edge_band_px * (depth.shape[1] / camera.width)
+    edge_draw = rng.random(shape) if edges and band < 1 else np.zeros((0, 0))
+    surface = art.surface_holes and mask is not None and special.size > 0
+    surface_draw = rng.random(shape) if surface else np.zeros((0, 0))
+    out = np.empty(shape, np.float32)
+    _artefacts(depth.astype(np.float32, copy=False), noise, np.float32(art.noise_coeff), art.range_holes,
+               np.float32(camera.min_range_m), np.float32(camera.max_range_m), edges, np.float32(art.edge_jump_m),
+               int(round(band)) if band >= 1 else 0, edge_draw, band,
+               mask if surface else np.zeros((0, 0), np.int32), special.astype(np.int32), surface_draw,
+               art.surface_hole_prob, out)
     return out
 
 
-def _edge_band(depth: np.ndarray, art: ArtefactConfig, scale: float, rng: np.random.Generator) -> np.ndarray:
-    """Pixels on the far side of depth jumps (stereo occlusion shadow), band_px wide at 640 px."""
-    edge = np.zeros(depth.shape, bool)
-    dx = np.abs(np.diff(depth, axis=1)) > art.edge_jump_m
-    dy = np.abs(np.diff(depth, axis=0)) > art.edge_jump_m
-    # mark the farther pixel of each jump: the occluded background is what the stereo pair cannot match
-    far_right = depth[:, 1:] > depth[:, :-1]
-    edge[:, 1:] |= dx & far_right
-    edge[:, :-1] |= dx & ~far_right
-    far_down = depth[1:, :] > depth[:-1, :]
-    edge[1:, :] |= dy & far_down
-    edge[:-1, :] |= dy & ~far_down
-    band = art.edge_band_px * scale
-    if band >= 1:
-        k = int(round(band))
-        return cv2.dilate(edge.astype(np.uint8), np.ones((1, 2 * k - 1), np.uint8)).astype(bool) if k > 1 else edge
-    return edge & (rng.random(depth.shape) < band)  # a sub-pixel band at low resolution: drop with that probability
+@numba.njit(cache=True)
+def _artefacts(depth, noise, coeff, range_holes, lo, hi, edges, jump, reach, edge_draw, band, mask, special,
+               surface_draw, hole_prob, out):
+    """Noise sigma = coeff d^2 (all in float32, as numpy computes it), then holes: out of range, the far side of
+    depth jumps (stereo occlusion shadow), and dark or reflective surfaces."""
+    h, w = depth.shape
+    edge = np.zeros((h, w), np.bool_)
+    if edges:  # mark the farther pixel of each jump: the occluded background is what the stereo pair cannot match
+        for i in range(h):
+            for j in range(w):
+                if j + 1 < w and abs(depth[i, j + 1] - depth[i, j]) > jump:
+                    edge[i, j + 1 if depth[i, j + 1] > depth[i, j] else j] = True
+                if i + 1 < h and abs(depth[i + 1, j] - depth[i, j]) > jump:
+                    edge[i + 1 if depth[i + 1, j] > depth[i, j] else i, j] = True
+    for i in range(h):
+        for j in range(w):
+            d = depth[i, j]
+            value = d + noise[i, j] * (coeff * d * d) if noise.size else d
+            hole = range_holes and (d < lo or d > hi)
+            if edges and not hole:
+                if reach == 0:
+                    hole = edge[i, j] and edge_draw[i, j] < band
+                else:  # a horizontal dilation by reach - 1 pixels each side
+                    for jj in range(max(0, j - reach + 1), min(w, j + reach)):
+                        if edge[i, jj]:
+                            hole = True
+                            break
+            if mask.size and surface_draw[i, j] < hole_prob:
+                for body in special:  # a dark or reflective surface (np.isin costs ~90 us a frame)
+                    if mask[i, j] == body:
+                        hole = True
+            out[i, j] = 0.0 if hole else value
