@@ -60,12 +60,16 @@ def test_step_parts_are_timed_on_both_backends_and_the_functions_restored():
     from depthnav.sim.camera import DepthCamera
     from depthnav.sim.fastsim import FastCamera
 
-    originals = (DepthCamera.render, FastCamera.render, env_module.apply_artefacts)
+    from depthnav.runtime import preprocess
+
+    originals = (DepthCamera.render, FastCamera.render, env_module.apply_artefacts, preprocess.inpaint)
     for sim in ("pybullet", "fast"):
         env = DepthNavEnv("maze", sim=sim)
         env.reset(seed=0)
         with timed_step_parts() as totals:
             seconds = _drive(env, 20)
         env.close()
+        inpaint = totals.pop("inpaint")  # a part of the pipeline's time (0 if no frame had a hole)
         assert all(t > 0 for t in totals.values()) and sum(totals.values()) < seconds
-    assert (DepthCamera.render, FastCamera.render, env_module.apply_artefacts) == originals
+        assert 0 <= inpaint < totals["pipeline"]
+    assert (DepthCamera.render, FastCamera.render, env_module.apply_artefacts, preprocess.inpaint) == originals

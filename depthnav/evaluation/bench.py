@@ -119,16 +119,19 @@ def deploy_figures(export_dir: Path, calls: int) -> dict[str, Any]:
 @contextmanager
 def timed_step_parts() -> Iterator[dict[str, float]]:
     """Seconds spent in each part of an env step while inside: the render (either backend), the sensor
-    artefacts and the preprocessing pipeline (code both backends share), and the motion with its contact
-    check. The functions are wrapped where the env looks them up and restored on exit."""
+    artefacts and the preprocessing pipeline (code both backends share; `inpaint` is the pipeline's Telea step,
+    a part of `pipeline`, not beside it), and the motion with its contact check. The functions are wrapped where
+    the env looks them up and restored on exit."""
     from ..envs import env as env_module
+    from ..runtime import preprocess
     from ..runtime.preprocess import Pipeline
     from ..sim.camera import DepthCamera
     from ..sim.fastsim import FastCamera, FastRobot
     from ..sim.robot import Robot
 
     parts = {"render": [(DepthCamera, "render"), (FastCamera, "render")], "artefacts": [(env_module, "apply_artefacts")],
-             "pipeline": [(Pipeline, "__call__")], "contact": [(Robot, "drive"), (FastRobot, "drive")]}
+             "pipeline": [(Pipeline, "__call__")], "inpaint": [(preprocess, "inpaint")],
+             "contact": [(Robot, "drive"), (FastRobot, "drive")]}
     totals = dict.fromkeys(parts, 0.0)
     saved = [(owner, name, getattr(owner, name)) for targets in parts.values() for owner, name in targets]
 
@@ -184,12 +187,14 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
             for key, (env, n) in runs.items():
                 rates[key].append(n / _drive(env, n))
         parts: dict[str, dict[str, float]] = {}
+        step_ms: dict[str, float] = {}
         for key in ("direct", "fast"):  # a fourth turn, timed by part (the wrappers cost ~1 us a call)
             env, n = runs[key]
             with timed_step_parts() as totals:
-                seconds = _drive(env, n)
+                step_ms[key] = _drive(env, n) / n * 1e3
             parts[key] = {part: t / n * 1e3 for part, t in totals.items()}
-            parts[key]["other"] = seconds / n * 1e3 - sum(parts[key].values())
+            # inpaint is inside pipeline: counted once
+            parts[key]["other"] = step_ms[key] - sum(t for part, t in parts[key].items() if part != "inpaint")
         for key, (env, _) in runs.items():
             env.close()
             result[f"{name}_{key}_steps_per_s"] = float(np.median(rates[key]))
@@ -198,7 +203,7 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
         # Amdahl: were the fast backend's own parts (render, contact, the rest) free, a step would still cost the
         # shared artefacts and pipeline, so the fast/PyBullet ratio cannot pass this with the shared code unchanged
         shared = parts["fast"]["artefacts"] + parts["fast"]["pipeline"]
-        result[f"{name}_ratio_ceiling_shared_code"] = sum(parts["direct"].values()) / shared
+        result[f"{name}_ratio_ceiling_shared_code"] = step_ms["direct"] / shared
     result.update(procedural_figures(max(3, steps // 100)))
     return result
 
