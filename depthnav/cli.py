@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import functools
 import sys
+import time
 from pathlib import Path
 from typing import Annotated, Callable, Optional
 
@@ -223,10 +224,18 @@ def eval_(
         recorder = EpisodeRecorder()
     from rich.progress import Progress
 
+    started = time.monotonic()
+
+    def done(i: int) -> None:
+        bar.update(task, completed=i)
+        if not console.is_terminal and (i % max(1, episodes // 10) == 0 or i == episodes):  # a log gets a line a tenth
+            console.print(f"{policy} on {world}: {i}/{episodes} episodes, {time.monotonic() - started:.0f} s",
+                          highlight=False)
+
     with Progress(console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(f"{policy} on {world}", total=episodes)
-        results, timing = ev.evaluate(spec, controller, episodes, seed, lambda i: bar.update(task, completed=i),
-                                      recorder.on_step if recorder else None, workers)
+        results, timing = ev.evaluate(spec, controller, episodes, seed, done, recorder.on_step if recorder else None,
+                                      workers)
     report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
                                     "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic, "sim": sim,
                                     "overrides": list(set_ or []), **timing})

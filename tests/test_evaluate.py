@@ -153,6 +153,8 @@ def test_eval_cli_writes_json_plot_and_video(tmp_path):
     result = runner.invoke(app, ["eval", "--world", "maze", "--policy", "map", "--episodes", "2", "--time-limit", "20",
                                  "--json", str(paths["json"]), "--plot", str(paths["png"]), "--video", str(paths["gif"])])
     assert result.exit_code == 0, result.output
+    # not a terminal (a log file): a plain line per tenth of the episodes instead of the progress bar
+    assert "map on maze: 1/2 episodes" in result.output and "map on maze: 2/2 episodes" in result.output
     report = json.loads(paths["json"].read_text())
     for key in ("episodes", "success_rate", "success_ci95", "collision_rate", "collisions_by_class", "timeout_rate",
                 "mean_nav_time_s", "mean_path_length_m", "mean_abs_angular_velocity", "spin_rate", "policy", "checkpoint"):
