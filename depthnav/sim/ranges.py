@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from ..config.schema import CameraConfig, ObservationConfig
@@ -36,19 +37,27 @@ class RangeSensor:
         cx = pose.x + self.mount_forward * math.cos(pose.yaw)
         cy = pose.y + self.mount_forward * math.sin(pose.yaw)
         heading = pose.yaw + self.angles
-        xs = cx + np.cos(heading)[:, None] * self.steps[None, :]
-        ys = cy + np.sin(heading)[:, None] * self.steps[None, :]
-        cols = np.floor(xs / MAP_RES_M).astype(np.int64)
-        rows = np.floor(ys / MAP_RES_M).astype(np.int64)
-        h, w = occupancy.shape
-        inside = (rows >= 0) & (rows < h) & (cols >= 0) & (cols < w)
-        hit = ~inside  # outside the map counts as a wall
-        hit[inside] = occupancy[rows[inside], cols[inside]] > 0
-        first = np.where(hit.any(axis=1), hit.argmax(axis=1), len(self.steps))
-        dist = np.where(first < len(self.steps), self.steps[np.minimum(first, len(self.steps) - 1)] - MARCH_M / 2,
-                        self.max_range)
-        return np.minimum(dist, self.max_range).astype(np.float32)
+        out = np.empty(len(self.angles), np.float32)
+        # each ray marched to its first occupied cell in a compiled loop (the whole rays x steps grid in numpy cost
+        # ~0.3 ms a step, most of a teacher's env step); the cosines stay numpy's, so the ranges are bit-identical
+        _march(cx, cy, np.cos(heading), np.sin(heading), self.steps, occupancy, self.max_range, out)
+        return out
 
     def planar(self, ranges: np.ndarray) -> np.ndarray:
         """Depth along the optical axis of each ray's hit (what a depth pixel in that column would read)."""
         return ranges * np.cos(self.angles).astype(np.float32)
+
+
+@numba.njit(cache=True)
+def _march(cx, cy, cos_h, sin_h, steps, occupancy, max_range, out):
+    """Per ray: the first march step on an occupied cell or off the map (a wall), less half a step; else max_range."""
+    h, w = occupancy.shape
+    for k in range(cos_h.shape[0]):
+        dist = max_range
+        for s in range(steps.shape[0]):
+            col = int(math.floor((cx + cos_h[k] * steps[s]) / MAP_RES_M))
+            row = int(math.floor((cy + sin_h[k] * steps[s]) / MAP_RES_M))
+            if not (0 <= row < h and 0 <= col < w) or occupancy[row, col] > 0:
+                dist = steps[s] - MARCH_M / 2
+                break
+        out[k] = min(dist, max_range)

@@ -258,8 +258,15 @@ class World:
         h, w = (occ.shape[0] // coarsen) * coarsen, (occ.shape[1] // coarsen) * coarsen
         blocked = occ[:h, :w].reshape(h // coarsen, coarsen, w // coarsen, coarsen).max(axis=(1, 3)) > 0
         res = MAP_RES_M * coarsen
-        goal = [(r, c) for r in range(blocked.shape[0]) for c in range(blocked.shape[1])
-                if not blocked[r, c] and self.in_goal((c + 0.5) * res, (r + 0.5) * res)]
+        # the free cells whose centre is in_goal, in row-major order (a per-cell in_goal call cost ~45 ms a reset)
+        goal_chars = np.array([[ch == "G" for ch in row] for row in self.rows[::-1]], bool)  # south row first
+        char_rows = ((np.arange(blocked.shape[0]) + 0.5) * res // self.spec.cell_m).astype(int)
+        char_cols = ((np.arange(blocked.shape[1]) + 0.5) * res // self.spec.cell_m).astype(int)
+        rr, cc = np.meshgrid(char_rows, char_cols, indexing="ij")
+        inside = (rr < goal_chars.shape[0]) & (cc < goal_chars.shape[1])
+        at_goal = np.zeros(blocked.shape, bool)
+        at_goal[inside] = goal_chars[rr[inside], cc[inside]]
+        goal = [tuple(rc) for rc in np.argwhere(at_goal & ~blocked)]
         if not goal:
             return np.full(blocked.shape, np.inf, np.float32), res
         costs, _ = MCP_Geometric(np.where(blocked, np.inf, 1.0)).find_costs(goal)
