@@ -19,9 +19,9 @@ test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
 # The navigating policy: the privileged ranges teacher (PPO on inverse-depth ranges with the progress and
-# wall-following terms, policy LR 1e-4; ~38 min here), then two depth students (DAgger on the fast backend,
+# wall-following terms, policy LR 1e-4; 38-60 min here, with the machine's load), then two depth students (DAgger on the fast backend,
 # near-range grayscale, the previous command as two input planes with past-motion dropout 0.5, 8 rounds of 40k
-# frames, seeds 0 and 1, one after the other; ~28 min each here beside another run, less alone), then the one
+# frames, seeds 0 and 1, one after the other; 28-48 min each here), then the one
 # that does better on 200 validation episodes (seeds 60-259, the fast backend: depthnav pick, ~4 min each; 60
 # episodes flattered every pick by up to 10 points) is runs/student.pt. Every part resumes if interrupted (make
 # train again); the teacher's best_validation.pt (picked over latest.pt on 60 validation episodes) is distilled.
