@@ -72,8 +72,7 @@ def apply_artefacts(depth: np.ndarray, mask: np.ndarray | None, special: np.ndar
     numpy operations on a 64x36 frame cost more in call overhead than in arithmetic."""
     art: ArtefactConfig = camera.artefacts
     shape = depth.shape
-    none = np.zeros((0, 0), np.float32)
-    noise = rng.standard_normal(shape, dtype=np.float32) if art.noise else none
+    noise = rng.standard_normal(shape, dtype=np.float32) if art.noise else np.zeros((0, 0), np.float32)
     edges = art.edge_dropout and art.edge_band_px > 0
     # the band is edge_band_px wide at 640 px; at lower resolutions it is a dilation of round(band) pixels, or,
     # under one pixel, a drop of each edge pixel with probability `band`

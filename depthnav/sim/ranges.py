@@ -39,7 +39,7 @@ class RangeSensor:
         heading = pose.yaw + self.angles
         out = np.empty(len(self.angles), np.float32)
         # each ray marched to its first occupied cell in a compiled loop (the whole rays x steps grid in numpy cost
-        # ~0.3 ms a step, most of a teacher's env step); the cosines stay numpy's, so the ranges are bit-identical
+        # ~0.3 ms a step, a third of a teacher's env step); the cosines stay numpy's, so the ranges are bit-identical
         _march(cx, cy, np.cos(heading), np.sin(heading), self.steps, occupancy, self.max_range, out)
         return out
 
