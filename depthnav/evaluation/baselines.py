@@ -178,7 +178,7 @@ def cost_map(world: World, inflate_m: float) -> tuple[np.ndarray, list]:
     grown, walls = world.occupancy_map(inflate_m), world.occupancy_map(0.0)
     cost = np.where(grown > 0, BAND_COST, near_wall_cost(grown))
     cost[walls > 0] = np.inf
-    goal = goal_cells(world, grown.shape) & (grown == 0)
+    goal = goal_cells(world) & (grown == 0)
     if not goal.any():
         raise ValueError(f"world {world.spec.name}: no reachable goal cell")
     return cost, list(zip(*np.nonzero(goal)))
@@ -189,17 +189,10 @@ def near_wall_cost(occ: np.ndarray) -> np.ndarray:
     return 1.0 + 2.0 / (1.0 + 10.0 * clearance_map(occ))
 
 
-def goal_cells(world: World, shape: tuple[int, int]) -> np.ndarray:
-    """The goal region ('G' cells) on the 5 cm map of that shape."""
-    goal = np.zeros(shape, bool)
+def goal_cells(world: World) -> np.ndarray:
+    """The goal region ('G' cells) on the 5 cm maps (built as wall_map builds the walls)."""
     k = int(round(world.spec.cell_m / MAP_RES_M))
-    for r, row in enumerate(world.rows):
-        for c, ch in enumerate(row):
-            if ch == "G":
-                y0 = int(round((len(world.rows) - 1 - r) * world.spec.cell_m / MAP_RES_M))
-                x0 = int(round(c * world.spec.cell_m / MAP_RES_M))
-                goal[y0 : y0 + k, x0 : x0 + k] = True
-    return goal
+    return np.kron(world.goal_cells, np.ones((k, k), bool))
 
 
 def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarray | None:
@@ -207,7 +200,7 @@ def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarr
     occ = world.occupancy_map(inflate_m)
     cost = near_wall_cost(occ)
     rows, cols = occ.shape
-    goal = goal_cells(world, occ.shape) & (occ == 0)
+    goal = goal_cells(world) & (occ == 0)
     if not goal.any():
         return None
     gy, gx = np.nonzero(goal)

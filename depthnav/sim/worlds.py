@@ -213,6 +213,8 @@ class World:
         self.static_map = wall_map(self.rows, spec.cell_m)
         self.place_obstacles(None)
         self.spawn_cells = [(r, c) for r, row in enumerate(self.rows) for c, ch in enumerate(row) if ch == "S"]
+        # goal cells indexed [y // cell_m, x // cell_m]: the grid's rows south first, as the maps are
+        self.goal_cells = np.array([[ch == "G" for ch in row] for row in self.rows[::-1]], bool)
         self.special_surface_bodies = [b for b, s in self.body_surface.items() if s != "normal"]
 
     def _box(self, half: list[float], pos: list[float], colour: tuple) -> int:
@@ -259,13 +261,12 @@ class World:
         blocked = occ[:h, :w].reshape(h // coarsen, coarsen, w // coarsen, coarsen).max(axis=(1, 3)) > 0
         res = MAP_RES_M * coarsen
         # the free cells whose centre is in_goal, in row-major order (a per-cell in_goal call cost ~45 ms a reset)
-        goal_chars = np.array([[ch == "G" for ch in row] for row in self.rows[::-1]], bool)  # south row first
-        char_rows = ((np.arange(blocked.shape[0]) + 0.5) * res // self.spec.cell_m).astype(int)
-        char_cols = ((np.arange(blocked.shape[1]) + 0.5) * res // self.spec.cell_m).astype(int)
-        rr, cc = np.meshgrid(char_rows, char_cols, indexing="ij")
-        inside = (rr < goal_chars.shape[0]) & (cc < goal_chars.shape[1])
+        rows = ((np.arange(blocked.shape[0]) + 0.5) * res // self.spec.cell_m).astype(int)
+        cols = ((np.arange(blocked.shape[1]) + 0.5) * res // self.spec.cell_m).astype(int)
+        rr, cc = np.meshgrid(rows, cols, indexing="ij")
+        inside = (rr < self.goal_cells.shape[0]) & (cc < self.goal_cells.shape[1])
         at_goal = np.zeros(blocked.shape, bool)
-        at_goal[inside] = goal_chars[rr[inside], cc[inside]]
+        at_goal[inside] = self.goal_cells[rr[inside], cc[inside]]
         goal = [tuple(rc) for rc in np.argwhere(at_goal & ~blocked)]
         if not goal:
             return np.full(blocked.shape, np.inf, np.float32), res
@@ -296,6 +297,6 @@ class World:
         raise ConfigError(f"world '{self.spec.name}': no spawn cell is {clearance_m} m clear of obstacles")
 
     def in_goal(self, x: float, y: float) -> bool:
-        row = len(self.rows) - 1 - int(y // self.spec.cell_m)
-        col = int(x // self.spec.cell_m)
-        return 0 <= row < len(self.rows) and 0 <= col < len(self.rows[0]) and self.rows[row][col] == "G"
+        row, col = int(y // self.spec.cell_m), int(x // self.spec.cell_m)
+        rows, cols = self.goal_cells.shape
+        return 0 <= row < rows and 0 <= col < cols and bool(self.goal_cells[row, col])
