@@ -75,7 +75,9 @@ def test_finished_run_cannot_be_resumed(reference_run):
     assert result.exit_code == 2 and "already finished" in result.output
 
 
-@pytest.mark.parametrize("kill_after_updates", [1, 3, 4])
+# at the stage change in the default suite; inside either stage in the slow one (~45 s each on a busy machine)
+@pytest.mark.parametrize("kill_after_updates", [pytest.param(1, marks=pytest.mark.slow), 3,
+                                                pytest.param(4, marks=pytest.mark.slow)])
 def test_sigkill_then_resume_is_bit_identical(reference_run, tmp_path, kill_after_updates):
     """Kill at several points (first stage, at the stage change, second stage); resume; same parameters."""
     curriculum, reference = reference_run

@@ -64,9 +64,10 @@ def fit_samples_per_s(model: torch.nn.Module, shape: tuple[int, ...], steps: int
     return batch / (latency_ms(step, steps, warmup=2)["p50"] / 1e3)
 
 
-def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], folder: Path, calls: int) -> dict[str, Any]:
+def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], folder: Path, calls: int,
+                  fit_steps: int) -> dict[str, Any]:
     """Parameters, FLOPs, ONNX file size, batch-1 latency (torch eager, ONNX Runtime fp32 and int8) and the
-    distillation fit's samples/s."""
+    distillation fit's samples/s (median of fit_steps Adam steps)."""
     from ..runtime.deploy import session
     from ..rl.export import export_onnx, quantize
 
@@ -88,7 +89,7 @@ def model_figures(name: str, model: torch.nn.Module, shape: tuple[int, ...], fol
         "torch_eager_ms": eager,
         "onnxruntime_ms": latency_ms(lambda: fp32.run(None, feed), calls),
         "onnxruntime_int8_ms": latency_ms(lambda: int8.run(None, feed), calls),
-        "fit_samples_per_s": fit_samples_per_s(model, shape, max(5, calls // 100)),
+        "fit_samples_per_s": fit_samples_per_s(model, shape, fit_steps),
     }
 
 
@@ -262,7 +263,8 @@ def train_figures(curriculum: Path, rollouts: int, sim: str = "pybullet") -> dic
 def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, quick: bool,
               curriculum: Path) -> dict[str, Any]:
     torch.set_num_threads(threads)
-    calls = 200 if quick else 2000
+    # quick (the test suite's): a ResNet-18 fit step on 256 frames is ~2 s here, and the sim figures need few steps
+    calls, fit_steps, sim_steps = (200, 2, 150) if quick else (2000, 20, 3000)
     report: dict[str, Any] = {"device": "cpu", "threads": threads, "quick": quick, "torch": str(torch.__version__)}
     if checkpoint is not None:
         from ..rl.checkpoint import load_policy
@@ -283,8 +285,9 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
             checkpoint = folder / "untrained.pt"
             ckpt.save(checkpoint, ckpt.policy_payload(policy, config))
         shape = policy.input_shape
-        ours = model_figures("policy", DeterministicActor(policy), shape, folder, calls)
-        resnet = model_figures("resnet18", ResNet18Actor(in_channels=shape[0]), shape, folder, max(50, calls // 4))
+        ours = model_figures("policy", DeterministicActor(policy), shape, folder, calls, fit_steps)
+        resnet = model_figures("resnet18", ResNet18Actor(in_channels=shape[0]), shape, folder, max(50, calls // 4),
+                               max(2, fit_steps // 4))
         report["policy"], report["resnet18"] = ours, resnet
         report["speedup_vs_resnet18"] = {k: resnet[k]["p50"] / ours[k]["p50"]
                                          for k in ("torch_eager_ms", "onnxruntime_ms", "onnxruntime_int8_ms")}
@@ -293,7 +296,7 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
         export(checkpoint, folder / "export", frames=4)
         report["deploy"] = deploy_figures(folder / "export", calls // 2)
     if sim:
-        report["sim"] = sim_figures(300 if quick else 3000, 5 if quick else 40)
+        report["sim"] = sim_figures(sim_steps, 5 if quick else 40)
     if train:
         report["train"] = train_figures(curriculum, 1 if quick else 3)
         if sim:  # the same schedule on the fast backend, in the same run
