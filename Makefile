@@ -18,18 +18,18 @@ $(STAMP): pyproject.toml
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
 
-# The navigating policy: two privileged ranges teachers (PPO on inverse-depth ranges with the progress and
-# wall-following terms, policy LR 1e-4; seeds 0 and 1, 27-60 min each here with the machine's load and CPU), the
+# The navigating policy: three privileged ranges teachers (PPO on inverse-depth ranges with the progress and
+# wall-following terms, policy LR 1e-4; seeds 0, 1 and 2, 27-60 min each here with the machine's load and CPU), the
 # one whose best_validation.pt does better on 200 validation episodes (seeds 60-259, fast backend, ~2 min) is
 # runs/teacher.pt: of five runs of this teacher, three peaked at 77-83% on their 30-episode checks and two (seeds 0
-# and 1 on 2026-12-17's machine, whose float rounding differs) at 57% and 60%, so one run is a gamble (and two may
-# lose). Then two depth students of it (DAgger on the fast backend, near-range grayscale, the previous command as
+# and 1 on 2026-12-17's machine, whose float rounding differs) at 57% and 60%, so one run is a gamble and two lost
+# once. Then two depth students of it (DAgger on the fast backend, near-range grayscale, the previous command as
 # two input planes with past-motion dropout 0.5, 8 rounds of 40k frames, seeds 0 and 1, one after the other; 16-48
 # min each here), then the one that does better on the same 200 validation episodes (depthnav pick, 3-8 min each; 60
 # episodes flattered every pick by up to 10 points) is runs/student.pt. Every part resumes if interrupted (make
 # train again). The student pick drives both behind the safety stop (runtime/safety.py, chosen on validation:
 # STOP_M) and the picked file keeps it in its config, so eval and export apply it.
-TEACHER_SEEDS := 0 1
+TEACHER_SEEDS := 0 1 2
 SEEDS := 0 1
 STOP_M := 0.4
 train: $(STAMP)
