@@ -62,3 +62,20 @@ def test_both_backends_drive_the_same_episode():
     (n_a, c_a, k_a, p_a), (n_b, c_b, k_b, p_b) = ends["pybullet"], ends["fast"]
     assert (n_a, c_a, k_a) == (n_b, c_b, k_b) and c_a is not None  # this drive does end in a collision
     assert np.abs(p_a - p_b).max() < 1e-9
+
+
+@pytest.mark.parametrize("world", ["corridor", "unseen", "procedural:train"])
+def test_fast_env_builds_no_pybullet_bodies_and_numbers_them_as_pybullet_does(world):
+    reference, fast = DepthNavEnv(world), DepthNavEnv(world, sim="fast")
+    try:
+        assert fast.client is None
+        for seed in (0, 1, 2):  # generated worlds: three different worlds, each built anew
+            reference.reset(seed=seed)
+            fast.reset(seed=seed)
+            a, b = reference.world, fast.world
+            assert (a.floor, a.obstacle_bodies, a.special_surface_bodies) == (b.floor, b.obstacle_bodies, b.special_surface_bodies)
+            assert a.body_class == b.body_class and a.body_surface == b.body_surface
+            assert a.poses == b.poses and np.array_equal(a.occupancy, b.occupancy)
+    finally:
+        reference.close()
+        fast.close()

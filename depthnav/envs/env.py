@@ -66,7 +66,7 @@ def pipeline_params(camera: CameraConfig, preprocess: PreprocessConfig) -> Pipel
 
 
 class DepthNavEnv(gym.Env):
-    """Depth-only roaming in one world. Each instance owns a PyBullet DIRECT client."""
+    """Depth-only roaming in one world. Each instance owns a PyBullet DIRECT client (none on the fast backend)."""
 
     metadata = {"render_modes": []}
 
@@ -82,7 +82,7 @@ class DepthNavEnv(gym.Env):
         if sim not in SIMS:
             raise ValueError(f"sim must be one of {', '.join(SIMS)}, got {sim!r}")
         self.sim = sim
-        self.client = p.connect(p.DIRECT)
+        self.client = p.connect(p.DIRECT) if sim == "pybullet" else None  # the fast backend needs no PyBullet
         self.split = split_of(world)  # procedural:<split>, else None
         self.generator = generator or GeneratorConfig()
         self.world_index, self.world_episodes = 0, 0
@@ -149,7 +149,8 @@ class DepthNavEnv(gym.Env):
 
     def _build(self, spec: WorldSpec) -> None:
         """(Re)build the world, robot and camera in this env's client; a rebuild drops every old body."""
-        p.resetSimulation(physicsClientId=self.client)
+        if self.client is not None:
+            p.resetSimulation(physicsClientId=self.client)
         self.world = World(spec, self.client)
         self.robot = FastRobot(self.world) if self.sim == "fast" else Robot(self.client, ignore_bodies=(self.world.floor,))
         self.episode_camera = self.camera_config

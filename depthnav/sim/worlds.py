@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Literal
+from typing import Callable, Literal
 
 import cv2
 import numpy as np
@@ -174,38 +174,31 @@ def clearance_map(occ: np.ndarray) -> np.ndarray:
 
 
 class World:
-    """A world built into one PyBullet client: wall and obstacle bodies, classes, surfaces, 2-D map."""
+    """A world built into one PyBullet client: wall and obstacle bodies, classes, surfaces, 2-D map.
 
-    def __init__(self, spec: WorldSpec, client: int):
+    With client None (the fast backend, which ray casts and decides contact from the spec) no PyBullet body is made:
+    the ids are numbered as PyBullet numbers a fresh simulation's bodies (the floor 0, the walls, then the obstacles),
+    so body_class and a contact's body mean the same on both backends."""
+
+    def __init__(self, spec: WorldSpec, client: int | None):
         self.spec = spec
         self.client = client
         self.rows = spec.rows
         self.width_m, self.height_m = spec.size_m
         self.body_class: dict[int, str] = {}
         self.body_surface: dict[int, str] = {}
-        plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=client)
-        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[self.width_m / 2, self.height_m / 2, 0.001],
-                                        rgbaColor=[0.45, 0.45, 0.42, 1], physicsClientId=client)
-        self.floor = p.createMultiBody(0, plane, plane_vis, basePosition=[self.width_m / 2, self.height_m / 2, 0],
-                                       physicsClientId=client)
+        self._bodies = 0
+        self.floor = self._body(self._floor)
         for r0, c0, r1, c1, surface in _wall_boxes(self.rows):
             x0, x1 = c0 * spec.cell_m, (c1 + 1) * spec.cell_m
             y1, y0 = self.cell_y(r0) + spec.cell_m / 2, self.cell_y(r1) - spec.cell_m / 2
             half = [(x1 - x0) / 2, (y1 - y0) / 2, spec.wall_height_m / 2]
-            body = self._box(half, [(x0 + x1) / 2, (y0 + y1) / 2, half[2]], COLOURS[surface])
+            body = self._body(lambda: self._box(half, [(x0 + x1) / 2, (y0 + y1) / 2, half[2]], COLOURS[surface]))
             self.body_class[body] = WALL
             self.body_surface[body] = surface
         self.obstacle_bodies: list[int] = []
         for ob in spec.obstacles:
-            w, d, h = ob.size
-            if ob.kind == "person":
-                col = p.createCollisionShape(p.GEOM_CYLINDER, radius=w / 2, height=h, physicsClientId=client)
-                vis = p.createVisualShape(p.GEOM_CYLINDER, radius=w / 2, length=h, rgbaColor=COLOURS["person"],
-                                          physicsClientId=client)
-                body = p.createMultiBody(0, col, vis, basePosition=[ob.at[0], ob.at[1], h / 2], physicsClientId=client)
-            else:
-                colour = COLOURS[ob.surface] if ob.surface != "normal" else COLOURS[ob.kind]
-                body = self._box([w / 2, d / 2, h / 2], [ob.at[0], ob.at[1], h / 2], colour)
+            body = self._body(lambda: self._obstacle(ob))
             self.body_class[body] = ob.kind
             self.body_surface[body] = ob.surface
             self.obstacle_bodies.append(body)
@@ -216,6 +209,28 @@ class World:
         # goal cells indexed [y // cell_m, x // cell_m]: the grid's rows south first, as the maps are
         self.goal_cells = np.array([[ch == "G" for ch in row] for row in self.rows[::-1]], bool)
         self.special_surface_bodies = [b for b, s in self.body_surface.items() if s != "normal"]
+
+    def _body(self, make: Callable[[], int]) -> int:
+        """make() in the PyBullet client; without one, the id PyBullet would have given."""
+        self._bodies += 1
+        return self._bodies - 1 if self.client is None else make()
+
+    def _floor(self) -> int:
+        plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=self.client)
+        plane_vis = p.createVisualShape(p.GEOM_BOX, halfExtents=[self.width_m / 2, self.height_m / 2, 0.001],
+                                        rgbaColor=[0.45, 0.45, 0.42, 1], physicsClientId=self.client)
+        return p.createMultiBody(0, plane, plane_vis, basePosition=[self.width_m / 2, self.height_m / 2, 0],
+                                 physicsClientId=self.client)
+
+    def _obstacle(self, ob: ObstacleSpec) -> int:
+        w, d, h = ob.size
+        if ob.kind == "person":
+            col = p.createCollisionShape(p.GEOM_CYLINDER, radius=w / 2, height=h, physicsClientId=self.client)
+            vis = p.createVisualShape(p.GEOM_CYLINDER, radius=w / 2, length=h, rgbaColor=COLOURS["person"],
+                                      physicsClientId=self.client)
+            return p.createMultiBody(0, col, vis, basePosition=[ob.at[0], ob.at[1], h / 2], physicsClientId=self.client)
+        colour = COLOURS[ob.surface] if ob.surface != "normal" else COLOURS[ob.kind]
+        return self._box([w / 2, d / 2, h / 2], [ob.at[0], ob.at[1], h / 2], colour)
 
     def _box(self, half: list[float], pos: list[float], colour: tuple) -> int:
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
@@ -243,8 +258,9 @@ class World:
         """Put every obstacle at (x, y, yaw) and redo the occupancy map."""
         self.poses = [tuple(q) for q in poses]
         for ob, body, (x, y, yaw) in zip(self.spec.obstacles, self.obstacle_bodies, self.poses):
-            p.resetBasePositionAndOrientation(body, [x, y, ob.size[2] / 2],
-                                              p.getQuaternionFromEuler([0, 0, yaw]), physicsClientId=self.client)
+            if self.client is not None:
+                p.resetBasePositionAndOrientation(body, [x, y, ob.size[2] / 2],
+                                                  p.getQuaternionFromEuler([0, 0, yaw]), physicsClientId=self.client)
         self.occupancy = self.occupancy_map(0.0)
 
     def occupancy_map(self, inflate_m: float) -> np.ndarray:
