@@ -97,6 +97,12 @@ def test_distill_end_to_end_writes_a_depth_student(tmp_path):
     assert config.observation.kind == "depth" and policy.input_shape == (3, 20, 64) and config.seed == 3
     assert config.observation.action_planes
     assert (tmp_path / "run" / "distill_curve.png").read_bytes()[:4] == b"\x89PNG"
+    # every round's student is kept beside the pick, an ordinary policy file too
+    rounds = [load_policy(tmp_path / "run" / "rounds" / f"round{k}.pt") for k in (0, 1)]
+    assert [r[2]["distill_round"] for r in rounds] == [0, 1]
+    best = ckpt.load(tmp_path / "run" / "student.pt")
+    picked = rounds[best["distill_round"]][0].state_dict()
+    assert all(torch.equal(picked[k], best["policy"][k]) for k in best["policy"])
     # the student is an ordinary policy: export refuses the teacher, takes the student
     result = runner.invoke(app, ["export", "--checkpoint", str(teacher), "--out", str(tmp_path / "exp")])
     assert result.exit_code == 2 and "teacher sees the ground-truth map" in result.output
@@ -138,7 +144,7 @@ def test_an_interrupted_distillation_resumes_to_the_uninterrupted_result(tmp_pat
     drop = lambda rows: [{k: v for k, v in r.items() if not k.endswith("_s")} for r in rows]  # noqa: E731 - timings
     rows = {name: drop(csv.DictReader(open(tmp_path / name / "metrics.csv"))) for name in ("straight", "stopped")}
     assert rows["stopped"] == rows["straight"] and len(rows["straight"]) == 2
-    for name in ("latest.pt", "student.pt"):
+    for name in ("latest.pt", "student.pt", "rounds/round0.pt", "rounds/round1.pt"):
         a, b = ckpt.load(tmp_path / "straight" / name), ckpt.load(tmp_path / "stopped" / name)
         assert a["distill_round"] == b["distill_round"]
         assert all(torch.equal(a["policy"][k], b["policy"][k]) for k in a["policy"])

@@ -256,7 +256,8 @@ def _validate(config: DistillConfig, student: ActorCritic, student_config: RunCo
 
 # -- the loop ---------------------------------------------------------------------------------------------
 def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[[dict], None]) -> dict:
-    """Run every DAgger round; write student.pt (best on validation), latest.pt, metrics.csv, a curve PNG."""
+    """Run every DAgger round; write student.pt (best on validation), rounds/round<k>.pt (each round's student),
+    latest.pt, metrics.csv, a curve PNG."""
     teacher_file = _load_teacher(config)
     _teacher(config, teacher_file)  # refuses a depth teacher before the run directory is touched
     if run_dir.exists() and any(run_dir.iterdir()):
@@ -349,6 +350,8 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
             rows.append(row)
             _write_rows(run_dir / "metrics.csv", rows)
             payload = {**ckpt.policy_payload(student, student_config), "distill_round": rnd, "val_success": success}
+            # every round's student (1.3 MB each): a 30-episode check cannot tell rounds apart, a later pick on more can
+            ckpt.save(run_dir / "rounds" / f"round{rnd}.pt", payload)
             if success > best:  # before latest.pt: a kill in between redoes this round, which writes it again
                 best = success
                 ckpt.save(run_dir / "student.pt", payload)
