@@ -350,7 +350,8 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
             rows.append(row)
             _write_rows(run_dir / "metrics.csv", rows)
             payload = {**ckpt.policy_payload(student, student_config), "distill_round": rnd, "val_success": success}
-            # every round's student (1.3 MB each): a 30-episode check cannot tell rounds apart, a later pick on more can
+            # every round's student (2.7 MB each, the critic included): a 30-episode check cannot tell rounds
+            # apart, a later pick on more episodes can
             ckpt.save(run_dir / "rounds" / f"round{rnd}.pt", payload)
             if success > best:  # before latest.pt: a kill in between redoes this round, which writes it again
                 best = success

@@ -257,8 +257,8 @@ class World:
     def set_poses(self, poses: list[tuple[float, float, float]]) -> None:
         """Put every obstacle at (x, y, yaw) and redo the occupancy map."""
         self.poses = [tuple(q) for q in poses]
-        for ob, body, (x, y, yaw) in zip(self.spec.obstacles, self.obstacle_bodies, self.poses):
-            if self.client is not None:
+        if self.client is not None:  # the fast backend reads the poses themselves
+            for ob, body, (x, y, yaw) in zip(self.spec.obstacles, self.obstacle_bodies, self.poses):
                 p.resetBasePositionAndOrientation(body, [x, y, ob.size[2] / 2],
                                                   p.getQuaternionFromEuler([0, 0, yaw]), physicsClientId=self.client)
         self.occupancy = self.occupancy_map(0.0)
