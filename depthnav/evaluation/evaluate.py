@@ -62,7 +62,7 @@ def safety_stop(config: RunConfig) -> SafetyStop | None:
         return None
     cam, pre = config.camera, config.preprocess
     return SafetyStop(config.safety.stop_m, config.safety.pixels, pipeline_params(cam, pre), frame_floor_depth(cam, pre),
-                      config.task.w_max)
+                      config.task.w_max, config.safety.side_m)
 
 
 @dataclass

@@ -137,7 +137,7 @@ def safety_stop(contract: dict[str, Any], params: PipelineParams) -> SafetyStop 
         return None
     cam = contract["camera"]
     floor = floor_depth(params, cam["height"], cam["vfov_deg"], cam["tilt_down_deg"], cam["mount_height_m"])
-    return SafetyStop(stop["stop_m"], stop["pixels"], params, floor, contract["limits"]["w_max"])
+    return SafetyStop(stop["stop_m"], stop["pixels"], params, floor, contract["limits"]["w_max"], stop.get("side_m", 0.0))
 
 
 def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:

@@ -6,7 +6,11 @@ the frame the policy sees (the newest preprocessed one): a pixel is an obstacle 
 floor would at its row (the reactive controller's rule, so low bricks count and the floor does not). When at least
 `pixels` obstacle pixels of the middle three of seven column sectors read nearer than `stop_m`, the command
 becomes a turn in place at full rate, toward the policy's own turn if it turns, else toward the more open half of
-the image, and stays that turn until the way ahead is clear. Otherwise the policy's command passes unchanged.
+the image, and stays that turn until the way ahead is clear. Otherwise the policy's command passes unchanged, except
+with the side guard (`side_m` > 0): a turn toward a side whose two outer sectors hold at least `pixels` obstacle
+pixels nearer than `side_m` becomes straight driving at the policy's speed. Why: behind the stop alone the students'
+brick collisions are side hits, the brick 0.3-0.45 m away at 35-65 deg off the heading and the robot arcing into it
+(the stop's middle sectors never see it); straight on, the robot passes it.
 
 Numpy only: the eval controller (evaluation/evaluate.py) and the torch-free robot runtime (deploy.Navigator)
 run this same code, the Navigator from the parameters the export contract stores.
@@ -50,10 +54,13 @@ def frame_depth(frame: np.ndarray, params: PipelineParams) -> np.ndarray:
 class SafetyStop:
     """Overrides a command with a turn in place while an obstacle is nearer than stop_m ahead."""
 
-    def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float):
+    def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float,
+                 side_m: float = 0.0):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
+        self.side_m = side_m  # the side guard's range (0: off)
         self.turn = 0.0  # the latched turn direction (+1 left, -1 right), 0 while the way is clear
         self.fired = 0  # overridden commands since construction (a diagnostic)
+        self.guarded = 0  # turns the side guard straightened (a diagnostic)
 
     def reset(self) -> None:
         self.turn = 0.0
@@ -67,7 +74,7 @@ class SafetyStop:
         ahead = obstacle[:, side : width - side] & (depth[:, side : width - side] < self.stop_m)
         if np.count_nonzero(ahead) < self.pixels:
             self.turn = 0.0
-            return action
+            return self._guard_sides(obstacle, depth, side, action)
         if self.turn == 0.0:
             if abs(action[1]) > TURNING * self.w_max:
                 self.turn = float(np.sign(action[1]))
@@ -76,3 +83,14 @@ class SafetyStop:
                 self.turn = 1.0 if free[:, : width // 2].mean() > free[:, width // 2 :].mean() else -1.0
         self.fired += 1
         return np.array([0.0, self.turn * self.w_max], np.float32)
+
+    def _guard_sides(self, obstacle: np.ndarray, depth: np.ndarray, side: int, action: np.ndarray) -> np.ndarray:
+        """The policy's command, or straight on at its speed if it turns toward a near obstacle in the outer sectors
+        on that side (image columns run left to right; w > 0 turns left)."""
+        if self.side_m <= 0 or abs(action[1]) <= TURNING * self.w_max:
+            return action
+        cols = slice(0, side) if action[1] > 0 else slice(depth.shape[1] - side, None)
+        if np.count_nonzero(obstacle[:, cols] & (depth[:, cols] < self.side_m)) < self.pixels:
+            return action
+        self.guarded += 1
+        return np.array([action[0], 0.0], np.float32)
