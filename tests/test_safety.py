@@ -85,6 +85,22 @@ def test_the_side_guard_straightens_a_turn_toward_a_near_obstacle_in_the_outer_s
     assert guarded.guarded == 1 and guarded.fired == 0
 
 
+def test_the_arc_check_keeps_the_footprint_off_what_it_saw_even_after_it_left_the_view():
+    cfg = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0))
+    brick = frame(with_brick(floor_scene(), 0.35, slice(48, 58)))  # right of the middle sectors: the stop lets it by
+    right, left = np.array([0.2, -W_MAX], np.float32), np.array([0.2, W_MAX], np.float32)
+    assert safety_stop(CONFIG).command(brick, right) is right
+    stop = safety_stop(cfg)
+    assert stop.command(brick, right).tolist() == pytest.approx([0.2, 0.0])  # that arc meets it: straight on
+    stop.reset()
+    assert stop.command(brick, left) is left  # turning away passes
+    floor = frame(floor_scene())  # the brick is out of view now; the arc toward it is still refused
+    assert stop.command(floor, right).tolist() == pytest.approx([0.2, 0.0])
+    stop.reset()  # a new episode forgets it
+    assert stop.command(floor, right) is right
+    assert stop.fired == 0
+
+
 def test_it_is_off_by_default_and_refused_for_a_ranges_policy():
     from depthnav.config.schema import ObservationConfig
     from depthnav.config.strictyaml import Invalid
@@ -118,15 +134,18 @@ def test_in_the_env_it_turns_a_straight_driver_away_from_what_it_would_hit():
         env.close()
 
 
-def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_does(tmp_path):
+@pytest.mark.parametrize("horizon_s", [0.0, 2.0])
+def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_does(tmp_path, horizon_s):
     torch.manual_seed(0)
-    policy = ActorCritic(CONFIG.network, (1, 27, 64), CONFIG.task.v_max, W_MAX)
+    config = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=horizon_s))
+    policy = ActorCritic(config.network, (1, 27, 64), config.task.v_max, W_MAX)
     path = tmp_path / "policy.pt"
-    ckpt.save(path, ckpt.policy_payload(policy, CONFIG))
+    ckpt.save(path, ckpt.policy_payload(policy, config))
     contract = export(path, tmp_path / "export", frames=4, int8=False)
-    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "side_m": 0.0}
+    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "side_m": 0.0, "horizon_s": horizon_s,
+                                  "footprint_m": [0.138, 0.178]}
     nav = Navigator.from_export(tmp_path / "export")
-    controller = LearnedController(policy, safety=safety_stop(CONFIG))
+    controller = LearnedController(policy, safety=safety_stop(config))
     # raw 640 x 360 frames in millimetres: an empty floor, and a box face 0.3 m ahead in the lower middle
     params = pipeline_params(CONFIG.camera, PRE)
     full = floor_depth(replace(params, resize=False, crop=False), 360, CONFIG.camera.vfov_deg, CONFIG.camera.tilt_deg,

@@ -228,12 +228,15 @@ class SafetyConfig:
     stop_m: float = 0.0
     pixels: int = 3
     side_m: float = 0.0
+    horizon_s: float = 0.0
 
     def __post_init__(self) -> None:
         check(0 <= self.stop_m <= 2.0, "stop_m", f"must be in [0, 2] m (0: off), got {self.stop_m}")
         check(self.pixels >= 1, "pixels", f"must be >= 1, got {self.pixels}")
         check(0 <= self.side_m <= 2.0, "side_m", f"must be in [0, 2] m (0: off), got {self.side_m}")
         check(self.side_m == 0 or self.stop_m > 0, "side_m", "needs the stop itself (stop_m > 0)")
+        check(0 <= self.horizon_s <= 5.0, "horizon_s", f"must be in [0, 5] s (0: off), got {self.horizon_s}")
+        check(self.horizon_s == 0 or self.stop_m > 0, "horizon_s", "needs the stop itself (stop_m > 0)")
 
 
 @dataclass(frozen=True)

@@ -17,10 +17,11 @@ import numpy as np
 
 from ..data import data_dir
 from ..config.schema import RunConfig, StageConfig
-from ..envs.env import DepthNavEnv, frame_floor_depth, pipeline_params
+from ..envs.env import DepthNavEnv, pipeline_params
 from ..envs.spec import EnvSpec
 from ..errors import CheckpointError
 from ..runtime.safety import SafetyStop
+from ..runtime.safety import build as build_safety
 from ..sim.worlds import OBSTACLE_CLASSES, WALL
 
 CHECKPOINTS = data_dir("checkpoints")
@@ -57,12 +58,16 @@ class LearnedController:
 
 def safety_stop(config: RunConfig) -> SafetyStop | None:
     """The safety stop a policy's config asks for (runtime/safety.py), or None at stop_m 0 (RunConfig refuses a
-    stop for a ranges policy)."""
+    stop for a ranges policy). The same construction as the robot's, from the export contract's keys."""
     if config.safety.stop_m <= 0:
         return None
-    cam, pre = config.camera, config.preprocess
-    return SafetyStop(config.safety.stop_m, config.safety.pixels, pipeline_params(cam, pre), frame_floor_depth(cam, pre),
-                      config.task.w_max, config.safety.side_m)
+    from ..sim.robot import LENGTH_M, WIDTH_M
+
+    cam = config.camera
+    camera = {"width": cam.width, "height": cam.height, "hfov_deg": cam.hfov_deg, "vfov_deg": cam.vfov_deg,
+              "tilt_down_deg": cam.tilt_deg, "mount_height_m": cam.mount_height_m, "mount_forward_m": cam.mount_forward_m}
+    return build_safety(asdict(config.safety), pipeline_params(cam, config.preprocess), camera, config.task.w_max,
+                        config.task.control_hz, (LENGTH_M, WIDTH_M))
 
 
 @dataclass

@@ -23,6 +23,7 @@ import torch
 
 from .. import __version__
 from ..sim.camera import intrinsics
+from ..sim.robot import LENGTH_M, WIDTH_M
 from .checkpoint import load_policy, sha256
 from ..config.schema import RunConfig
 from ..runtime.deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
@@ -112,8 +113,9 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "history": {"frames": config.observation.history, "stride": config.observation.history_stride},
         # then, if true, two constant planes: the previous command's v / v_max and w / w_max (history.py)
         "action_planes": config.observation.action_planes,
-        # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off
-        "safety": dataclasses.asdict(config.safety),
+        # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off. The arc
+        # check (horizon_s) keeps the robot's footprint off the obstacles seen
+        "safety": {**dataclasses.asdict(config.safety), "footprint_m": [LENGTH_M, WIDTH_M]},
         "source": {"checkpoint": str(checkpoint), "sha256": sha256(checkpoint)},
     }
     return json.loads(json.dumps(contract))  # exactly what contract.json will hold (tuples become lists)

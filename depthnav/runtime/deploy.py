@@ -29,7 +29,8 @@ import onnxruntime as ort
 from ..errors import FrameError, RunDirError
 from .history import History, with_action_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
-from .safety import SafetyStop, floor_depth
+from .safety import SafetyStop
+from .safety import build as build_safety
 
 CONTRACT = "contract.json"
 CONTRACT_SCHEMA = "depthnav.export"
@@ -135,9 +136,8 @@ def safety_stop(contract: dict[str, Any], params: PipelineParams) -> SafetyStop 
     stop = contract.get("safety") or {}
     if stop.get("stop_m", 0) <= 0:
         return None
-    cam = contract["camera"]
-    floor = floor_depth(params, cam["height"], cam["vfov_deg"], cam["tilt_down_deg"], cam["mount_height_m"])
-    return SafetyStop(stop["stop_m"], stop["pixels"], params, floor, contract["limits"]["w_max"], stop.get("side_m", 0.0))
+    return build_safety(stop, params, contract["camera"], contract["limits"]["w_max"], contract["control_hz"],
+                        stop.get("footprint_m", (0.0, 0.0)))
 
 
 def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:

@@ -28,6 +28,9 @@ SECTORS = 7  # column sectors of the image; the middle three are "ahead"
 FLOOR_FRACTION = 0.85  # nearer than this share of the floor's depth at its row: an obstacle, not the floor
 OPEN_FAR_M = 4.0  # free columns count this far when the open side is chosen
 TURNING = 0.1  # the policy "turns" when |w| exceeds this share of w_max
+MARGIN_M = 0.03  # the arc check's clearance around the robot's footprint
+STEPS_PER_S = 10  # the arc check's poses per second of its horizon
+REACH_M = 1.0  # the arc check remembers obstacle pixels this near
 
 
 def floor_depth(params: PipelineParams, camera_rows: int, vfov_deg: float, tilt_deg: float, mount_height_m: float
@@ -45,44 +48,81 @@ def floor_depth(params: PipelineParams, camera_rows: int, vfov_deg: float, tilt_
     return floor[:, None]
 
 
+def ground_factors(params: PipelineParams, camera_rows: int, camera_cols: int, hfov_deg: float, vfov_deg: float,
+                   tilt_deg: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per row and per column of the output frame, the factors that put a pixel of planar depth d on the ground plane
+    in the camera mount's frame: forward = d * rows_f (rows, 1), left = d * cols_f (1, cols)."""
+    rows, cols = (params.size[1], params.size[0]) if params.resize else (camera_rows, camera_cols)
+    keep = params.keep_rows if params.crop else rows
+    fy = (rows / 2) / math.tan(math.radians(vfov_deg) / 2)
+    fx = (cols / 2) / math.tan(math.radians(hfov_deg) / 2)
+    below = (np.arange(keep) + 0.5 - rows / 2) / fy
+    tilt = math.radians(tilt_deg)
+    forward = math.cos(tilt) - below * math.sin(tilt)  # the ray's horizontal forward component (planar z = 1)
+    left = -(np.arange(cols) + 0.5 - cols / 2) / fx
+    return forward[:, None], left[None, :]
+
+
 def frame_depth(frame: np.ndarray, params: PipelineParams) -> np.ndarray:
     """Metres back from a preprocessed frame (normalized or not, as the pipeline left it); 0 stays 0."""
     gray = (frame * params.std + params.mean) * 255 if params.normalize else frame
     return gray_to_depth(gray, params.gray_max_m, params.encoding, params.near_m)
 
 
+def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, control_hz: float,
+          footprint_m: tuple[float, float]) -> "SafetyStop":
+    """The stop of a safety config (`SafetyConfig` as a dict) for a camera (width and height of the native frame,
+    hfov_deg, vfov_deg, tilt_down_deg, mount_height_m, mount_forward_m: the export contract's "camera" keys)."""
+    rows, cols = camera["height"], camera["width"]
+    floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
+    ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
+    return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("side_m", 0.0),
+                      safety.get("horizon_s", 0.0), ground, camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
+
+
 class SafetyStop:
     """Overrides a command with a turn in place while an obstacle is nearer than stop_m ahead."""
 
     def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float,
-                 side_m: float = 0.0):
+                 side_m: float = 0.0, horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
+                 mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
         self.side_m = side_m  # the side guard's range (0: off)
+        self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
+        self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
+        self.dt = dt
+        self.memory: list[np.ndarray] = []  # the arc check's ground points of recent frames
+        self.last = (0.0, 0.0)  # the command returned last (v, w)
         self.turn = 0.0  # the latched turn direction (+1 left, -1 right), 0 while the way is clear
         self.fired = 0  # overridden commands since construction (a diagnostic)
         self.guarded = 0  # turns the side guard straightened (a diagnostic)
 
     def reset(self) -> None:
-        self.turn = 0.0
+        self.turn, self.memory, self.last = 0.0, [], (0.0, 0.0)
 
     def command(self, frame: np.ndarray, action: np.ndarray) -> np.ndarray:
         """The command to execute for the policy's `action` (v, w) on `frame` (the newest preprocessed frame)."""
         depth = frame_depth(frame, self.params)
         obstacle = (depth < FLOOR_FRACTION * self.floor_m) & (depth > 0)
+        if self.horizon_s > 0:
+            self._remember(obstacle, depth)
         width = depth.shape[1]
         side = width // SECTORS * 2
         ahead = obstacle[:, side : width - side] & (depth[:, side : width - side] < self.stop_m)
         if np.count_nonzero(ahead) < self.pixels:
             self.turn = 0.0
-            return self._guard_sides(obstacle, depth, side, action)
-        if self.turn == 0.0:
-            if abs(action[1]) > TURNING * self.w_max:
-                self.turn = float(np.sign(action[1]))
-            else:
-                free = np.where(obstacle, depth, OPEN_FAR_M)
-                self.turn = 1.0 if free[:, : width // 2].mean() > free[:, width // 2 :].mean() else -1.0
-        self.fired += 1
-        return np.array([0.0, self.turn * self.w_max], np.float32)
+            command = self._check_arc(action) if self.horizon_s > 0 else self._guard_sides(obstacle, depth, side, action)
+        else:
+            if self.turn == 0.0:
+                if abs(action[1]) > TURNING * self.w_max:
+                    self.turn = float(np.sign(action[1]))
+                else:
+                    free = np.where(obstacle, depth, OPEN_FAR_M)
+                    self.turn = 1.0 if free[:, : width // 2].mean() > free[:, width // 2 :].mean() else -1.0
+            self.fired += 1
+            command = np.array([0.0, self.turn * self.w_max], np.float32)
+        self.last = (float(command[0]), float(command[1]))
+        return command
 
     def _guard_sides(self, obstacle: np.ndarray, depth: np.ndarray, side: int, action: np.ndarray) -> np.ndarray:
         """The policy's command, or straight on at its speed if it turns toward a near obstacle in the outer sectors
@@ -94,3 +134,51 @@ class SafetyStop:
             return action
         self.guarded += 1
         return np.array([action[0], 0.0], np.float32)
+
+    def _remember(self, obstacle: np.ndarray, depth: np.ndarray) -> None:
+        """Keep this frame's near obstacle pixels as ground points (robot frame) beside those of the frames of the
+        last horizon_s, moved by the commands since: an obstacle close beside the robot has left the view."""
+        forward_f, left_f = self.ground
+        mask = obstacle & (depth < REACH_M)
+        d = depth[mask]
+        seen = np.stack([self.mount_forward_m + d * np.broadcast_to(forward_f, depth.shape)[mask],
+                         d * np.broadcast_to(left_f, depth.shape)[mask]])
+        keep = int(round(self.horizon_s * STEPS_PER_S))
+        self.memory = [_moved(p, *self.last, self.dt) for p in self.memory[-keep:]] + [seen]
+
+    def _check_arc(self, action: np.ndarray) -> np.ndarray:
+        """The policy's command if the robot's footprint (plus a margin) stays off every remembered obstacle point along
+        its arc for horizon_s; else straight on at its speed if that arc is clear; else a turn in place away from
+        the points."""
+        x, y = np.concatenate(self.memory, axis=1)
+        if x.size < self.pixels or self._arc_hits(x, y, float(action[0]), float(action[1])) < self.pixels:
+            return action
+        self.guarded += 1
+        if self._arc_hits(x, y, float(action[0]), 0.0) < self.pixels:
+            return np.array([action[0], 0.0], np.float32)
+        return np.array([0.0, (1.0 if y.mean() < 0 else -1.0) * self.w_max], np.float32)
+
+    def _arc_hits(self, x: np.ndarray, y: np.ndarray, v: float, w: float) -> int:
+        """How many ground points the footprint meets on the unicycle arc of (v, w) over the horizon."""
+        t = np.arange(1, int(round(self.horizon_s * STEPS_PER_S)) + 1)[:, None] / STEPS_PER_S
+        yaw = w * t
+        if abs(w) < 1e-9:
+            px, py = v * t, np.zeros_like(t)
+        else:
+            px, py = v / w * np.sin(yaw), v / w * (1 - np.cos(yaw))
+        c, s = np.cos(yaw), np.sin(yaw)
+        lx = c * (x - px) + s * (y - py)
+        ly = -s * (x - px) + c * (y - py)
+        inside = (np.abs(lx) < self.half[0]) & (np.abs(ly) < self.half[1])
+        return int(np.count_nonzero(inside.any(axis=0)))
+
+
+def _moved(points: np.ndarray, v: float, w: float, dt: float) -> np.ndarray:
+    """Ground points (2 x N, robot frame) in the robot's frame after it drove (v, w) for dt."""
+    if abs(w) < 1e-9:
+        px, py = v * dt, 0.0
+    else:
+        px, py = v / w * math.sin(w * dt), v / w * (1 - math.cos(w * dt))
+    c, s = math.cos(w * dt), math.sin(w * dt)
+    x, y = points[0] - px, points[1] - py
+    return np.stack([c * x + s * y, -s * x + c * y])
