@@ -70,21 +70,6 @@ def test_a_few_pixels_of_noise_do_not_stop_it():
     assert stop.command(frame(scene), drive)[0] == 0.0
 
 
-def test_the_side_guard_straightens_a_turn_toward_a_near_obstacle_in_the_outer_sectors():
-    guarded = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, side_m=0.5)))
-    plain = safety_stop(CONFIG)
-    right_brick = frame(with_brick(floor_scene(), 0.45, slice(50, 60)))  # in the right outer sectors, beyond stop_m
-    right, left = np.array([0.2, -0.3], np.float32), np.array([0.2, 0.3], np.float32)
-    assert plain.command(right_brick, right) is right  # the stop alone lets the robot arc into it
-    assert guarded.command(right_brick, right).tolist() == pytest.approx([0.2, 0.0])  # straight on at its speed
-    assert guarded.command(right_brick, left) is left  # turning away passes
-    gentle = np.array([0.2, -0.05 * W_MAX], np.float32)
-    assert guarded.command(right_brick, gentle) is gentle  # not turning: passes
-    far = frame(with_brick(floor_scene(), 0.8, slice(50, 60)))
-    assert guarded.command(far, right) is right
-    assert guarded.guarded == 1 and guarded.fired == 0
-
-
 def test_the_arc_check_keeps_the_footprint_off_what_it_saw_even_after_it_left_the_view():
     cfg = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0))
     brick = frame(with_brick(floor_scene(), 0.35, slice(48, 58)))  # right of the middle sectors: the stop lets it by
@@ -109,7 +94,7 @@ def test_it_is_off_by_default_and_refused_for_a_ranges_policy():
     with pytest.raises(Invalid, match="depth frame"):
         RunConfig(stages=CONFIG.stages, observation=ObservationConfig(kind="ranges"), safety=SafetyConfig(stop_m=0.4))
     with pytest.raises(Invalid, match="needs the stop"):
-        SafetyConfig(side_m=0.5)  # the guard belongs to the stop
+        SafetyConfig(horizon_s=1.0)  # the arc check belongs to the stop
 
 
 class Straight:
@@ -142,7 +127,7 @@ def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_doe
     path = tmp_path / "policy.pt"
     ckpt.save(path, ckpt.policy_payload(policy, config))
     contract = export(path, tmp_path / "export", frames=4, int8=False)
-    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "side_m": 0.0, "horizon_s": horizon_s,
+    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s,
                                   "footprint_m": [0.138, 0.178]}
     nav = Navigator.from_export(tmp_path / "export")
     controller = LearnedController(policy, safety=safety_stop(config))

@@ -7,10 +7,14 @@ floor would at its row (the reactive controller's rule, so low bricks count and 
 `pixels` obstacle pixels of the middle three of seven column sectors read nearer than `stop_m`, the command
 becomes a turn in place at full rate, toward the policy's own turn if it turns, else toward the more open half of
 the image, and stays that turn until the way ahead is clear. Otherwise the policy's command passes unchanged, except
-with the side guard (`side_m` > 0): a turn toward a side whose two outer sectors hold at least `pixels` obstacle
-pixels nearer than `side_m` becomes straight driving at the policy's speed. Why: behind the stop alone the students'
-brick collisions are side hits, the brick 0.3-0.45 m away at 35-65 deg off the heading and the robot arcing into it
-(the stop's middle sectors never see it); straight on, the robot passes it.
+with the arc check (`horizon_s` > 0): the obstacle pixels of the frames of the last horizon_s, put on the ground
+plane and moved by the commands since, are tested against the robot's footprint (plus MARGIN_M) along the arc the
+command would drive for horizon_s; if the arc meets at least `pixels` of them, the command becomes straight driving
+at the policy's speed if that arc is clear, else a turn in place away from them. Why: behind the stop alone the
+students' brick collisions were side hits, the brick 0.3-0.45 m away at 35-65 deg off the heading and the robot
+arcing into it, the middle sectors never seeing it, and the brick's near part below the cropped view by then
+(results/probe_stop.py). A rule on the outer sectors alone (straighten any turn toward near pixels there) traded
+its brick collisions for others: it blocks turns away from a person with a wall on the other side.
 
 Numpy only: the eval controller (evaluation/evaluate.py) and the torch-free robot runtime (deploy.Navigator)
 run this same code, the Navigator from the parameters the export contract stores.
@@ -76,18 +80,16 @@ def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, cont
     rows, cols = camera["height"], camera["width"]
     floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
     ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
-    return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("side_m", 0.0),
-                      safety.get("horizon_s", 0.0), ground, camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
+    return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("horizon_s", 0.0), ground, camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
 
 
 class SafetyStop:
     """Overrides a command with a turn in place while an obstacle is nearer than stop_m ahead."""
 
     def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float,
-                 side_m: float = 0.0, horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
+                 horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
                  mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
-        self.side_m = side_m  # the side guard's range (0: off)
         self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
         self.dt = dt
@@ -95,7 +97,7 @@ class SafetyStop:
         self.last = (0.0, 0.0)  # the command returned last (v, w)
         self.turn = 0.0  # the latched turn direction (+1 left, -1 right), 0 while the way is clear
         self.fired = 0  # overridden commands since construction (a diagnostic)
-        self.guarded = 0  # turns the side guard straightened (a diagnostic)
+        self.guarded = 0  # commands the arc check changed (a diagnostic)
 
     def reset(self) -> None:
         self.turn, self.memory, self.last = 0.0, [], (0.0, 0.0)
@@ -111,7 +113,7 @@ class SafetyStop:
         ahead = obstacle[:, side : width - side] & (depth[:, side : width - side] < self.stop_m)
         if np.count_nonzero(ahead) < self.pixels:
             self.turn = 0.0
-            command = self._check_arc(action) if self.horizon_s > 0 else self._guard_sides(obstacle, depth, side, action)
+            command = self._check_arc(action) if self.horizon_s > 0 else action
         else:
             if self.turn == 0.0:
                 if abs(action[1]) > TURNING * self.w_max:
@@ -123,17 +125,6 @@ class SafetyStop:
             command = np.array([0.0, self.turn * self.w_max], np.float32)
         self.last = (float(command[0]), float(command[1]))
         return command
-
-    def _guard_sides(self, obstacle: np.ndarray, depth: np.ndarray, side: int, action: np.ndarray) -> np.ndarray:
-        """The policy's command, or straight on at its speed if it turns toward a near obstacle in the outer sectors
-        on that side (image columns run left to right; w > 0 turns left)."""
-        if self.side_m <= 0 or abs(action[1]) <= TURNING * self.w_max:
-            return action
-        cols = slice(0, side) if action[1] > 0 else slice(depth.shape[1] - side, None)
-        if np.count_nonzero(obstacle[:, cols] & (depth[:, cols] < self.side_m)) < self.pixels:
-            return action
-        self.guarded += 1
-        return np.array([action[0], 0.0], np.float32)
 
     def _remember(self, obstacle: np.ndarray, depth: np.ndarray) -> None:
         """Keep this frame's near obstacle pixels as ground points (robot frame) beside those of the frames of the
