@@ -93,14 +93,15 @@ class SafetyStop:
         self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
         self.dt = dt
-        self.memory: list[np.ndarray] = []  # the arc check's ground points of recent frames
+        self.points = np.zeros((2, 0))  # the arc check's ground points of recent frames, oldest first
+        self.counts: list[int] = []  # how many of them each frame gave
         self.last = (0.0, 0.0)  # the command returned last (v, w)
         self.turn = 0.0  # the latched turn direction (+1 left, -1 right), 0 while the way is clear
         self.fired = 0  # overridden commands since construction (a diagnostic)
         self.guarded = 0  # commands the arc check changed (a diagnostic)
 
     def reset(self) -> None:
-        self.turn, self.memory, self.last = 0.0, [], (0.0, 0.0)
+        self.turn, self.points, self.counts, self.last = 0.0, np.zeros((2, 0)), [], (0.0, 0.0)
 
     def command(self, frame: np.ndarray, action: np.ndarray) -> np.ndarray:
         """The command to execute for the policy's `action` (v, w) on `frame` (the newest preprocessed frame)."""
@@ -135,19 +136,23 @@ class SafetyStop:
         seen = np.stack([self.mount_forward_m + d * np.broadcast_to(forward_f, depth.shape)[mask],
                          d * np.broadcast_to(left_f, depth.shape)[mask]])
         keep = int(round(self.horizon_s * STEPS_PER_S))
-        self.memory = [_moved(p, *self.last, self.dt) for p in self.memory[-keep:]] + [seen]
+        self.counts = self.counts[-keep:] + [seen.shape[1]]
+        old = self.points[:, self.points.shape[1] - sum(self.counts[:-1]):]
+        self.points = np.concatenate([_moved(old, *self.last, self.dt), seen], axis=1)
 
     def _check_arc(self, action: np.ndarray) -> np.ndarray:
         """The policy's command if the robot's footprint (plus a margin) stays off every remembered obstacle point along
         its arc for horizon_s; else straight on at its speed if that arc is clear; else a turn in place away from
         the points."""
-        x, y = np.concatenate(self.memory, axis=1)
-        if x.size < self.pixels or self._arc_hits(x, y, float(action[0]), float(action[1])) < self.pixels:
+        v, w = float(action[0]), float(action[1])
+        near = np.hypot(*self.points) <= v * self.horizon_s + math.hypot(*self.half)  # the rest it cannot reach
+        x, y = self.points[:, near]
+        if x.size < self.pixels or self._arc_hits(x, y, v, w) < self.pixels:
             return action
         self.guarded += 1
-        if self._arc_hits(x, y, float(action[0]), 0.0) < self.pixels:
+        if self._arc_hits(x, y, v, 0.0) < self.pixels:
             return np.array([action[0], 0.0], np.float32)
-        return np.array([0.0, (1.0 if y.mean() < 0 else -1.0) * self.w_max], np.float32)
+        return np.array([0.0, (1.0 if self.points[1].mean() < 0 else -1.0) * self.w_max], np.float32)
 
     def _arc_hits(self, x: np.ndarray, y: np.ndarray, v: float, w: float) -> int:
         """How many ground points the footprint meets on the unicycle arc of (v, w) over the horizon."""
