@@ -29,12 +29,14 @@ test: $(STAMP)
 # validation episodes (depthnav pick, ~3.5 min a candidate; 60 episodes flattered every pick by up to 10 points) is
 # runs/student.pt. The candidates are both rounds of every seed (rounds/round0.pt, round1.pt): 30-episode checks
 # cannot tell rounds apart. Every part resumes if interrupted (make train again). The student pick drives every
-# candidate behind the safety stop (runtime/safety.py, chosen on validation: STOP_M), and the picked file keeps it in
-# its config, so eval and export apply it.
+# candidate behind the safety stop (runtime/safety.py, chosen on validation: STOP_M) with its arc check (HORIZON_S,
+# chosen on other validation episodes, seeds 260-459), and the picked file keeps both in its config, so eval and
+# export apply them.
 TEACHER_SEEDS := 0 1 2
 SEEDS := 0 1 2 3
 ROUNDS := 0 1
 STOP_M := 0.4
+HORIZON_S := 1.0
 train: $(STAMP)
 	for s in $(TEACHER_SEEDS); do \
 		if grep -qs '"finished": true' runs/teacher-seed$$s/summary.json; then continue; fi; \
@@ -50,7 +52,7 @@ train: $(STAMP)
 			--teacher runs/teacher.pt || exit 1; fi; \
 	done
 	test -f runs/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),$(foreach r,$(ROUNDS),runs/student-seed$(s)/rounds/round$(r).pt)) \
-		--out runs/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --json runs/pick.json
+		--out runs/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json runs/pick.json
 
 train-paper: $(STAMP)
 	$(BIN)/depthnav train curricula/paper.yaml
