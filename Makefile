@@ -36,7 +36,7 @@ TEACHER_SEEDS := 0 1 2
 SEEDS := 0 1 2 3
 ROUNDS := 0 1
 STOP_M := 0.4
-HORIZON_S := 1.0
+HORIZON_S := 2.0
 train: $(STAMP)
 	for s in $(TEACHER_SEEDS); do \
 		if grep -qs '"finished": true' runs/teacher-seed$$s/summary.json; then continue; fi; \
