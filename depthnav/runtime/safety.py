@@ -80,7 +80,8 @@ def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, cont
     rows, cols = camera["height"], camera["width"]
     floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
     ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
-    return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("horizon_s", 0.0), ground, camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
+    return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("horizon_s", 0.0), ground,
+                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
 
 
 class SafetyStop:
