@@ -86,6 +86,24 @@ def test_the_arc_check_keeps_the_footprint_off_what_it_saw_even_after_it_left_th
     assert stop.fired == 0
 
 
+def test_the_arc_checks_cut_to_points_near_the_path_counts_what_testing_every_point_counts():
+    stop = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0)))
+    hx, hy = stop.half
+    rng = np.random.default_rng(0)
+    for _ in range(300):
+        n = int(rng.integers(1, 3000))
+        x, y = rng.uniform(-1.0, 1.0, (2, n))
+        v = float(rng.choice([0.0, rng.uniform(0.0, 0.26)]))
+        w = float(rng.choice([0.0, 1e-6, 2e-3, rng.uniform(-W_MAX, W_MAX)]))
+        t = np.arange(1, 21)[:, None] / 10.0  # every pose of the 2 s horizon against every point
+        yaw = w * t
+        px, py = (v * t, 0 * t) if abs(w) < 1e-9 else (v / w * np.sin(yaw), v / w * (1 - np.cos(yaw)))
+        lx = np.cos(yaw) * (x - px) + np.sin(yaw) * (y - py)
+        ly = -np.sin(yaw) * (x - px) + np.cos(yaw) * (y - py)
+        expected = np.count_nonzero(((np.abs(lx) < hx) & (np.abs(ly) < hy)).any(axis=0))
+        assert stop._arc_hits(x, y, v, w) == expected
+
+
 def test_it_is_off_by_default_and_refused_for_a_ranges_policy():
     from depthnav.config.schema import ObservationConfig
     from depthnav.config.strictyaml import Invalid

@@ -91,7 +91,8 @@ class SafetyStop:
                  horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
                  mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
-        self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
+        self.horizon_s, self.mount_forward_m = horizon_s, mount_forward_m  # the arc check
+        self.ground = None if ground is None else tuple(np.array(f) for f in np.broadcast_arrays(*ground))  # per pixel
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
         self.dt = dt
         self.points = np.zeros((2, 0))  # the arc check's ground points of recent frames, oldest first
@@ -134,8 +135,7 @@ class SafetyStop:
         forward_f, left_f = self.ground
         mask = obstacle & (depth < REACH_M)
         d = depth[mask]
-        seen = np.stack([self.mount_forward_m + d * np.broadcast_to(forward_f, depth.shape)[mask],
-                         d * np.broadcast_to(left_f, depth.shape)[mask]])
+        seen = np.stack([self.mount_forward_m + d * forward_f[mask], d * left_f[mask]])
         keep = int(round(self.horizon_s * STEPS_PER_S))
         self.counts = self.counts[-keep:] + [seen.shape[1]]
         old = self.points[:, self.points.shape[1] - sum(self.counts[:-1]):]
@@ -146,8 +146,7 @@ class SafetyStop:
         its arc for horizon_s; else straight on at its speed if that arc is clear; else a turn in place away from
         the points."""
         v, w = float(action[0]), float(action[1])
-        near = np.hypot(*self.points) <= v * self.horizon_s + math.hypot(*self.half)  # the rest it cannot reach
-        x, y = self.points[:, near]
+        x, y = self.points
         if x.size < self.pixels or self._arc_hits(x, y, v, w) < self.pixels:
             return action
         self.guarded += 1
@@ -163,11 +162,26 @@ class SafetyStop:
             px, py = v * t, np.zeros_like(t)
         else:
             px, py = v / w * np.sin(yaw), v / w * (1 - np.cos(yaw))
+        x, y = _near_path(x, y, px, py, v, w, math.hypot(*self.half))
         c, s = np.cos(yaw), np.sin(yaw)
         lx = c * (x - px) + s * (y - py)
         ly = -s * (x - px) + c * (y - py)
         inside = (np.abs(lx) < self.half[0]) & (np.abs(ly) < self.half[1])
         return int(np.count_nonzero(inside.any(axis=0)))
+
+
+def _near_path(x: np.ndarray, y: np.ndarray, px: np.ndarray, py: np.ndarray, v: float, w: float, reach: float
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """The points within `reach` (the footprint's half diagonal) of the path of the poses' centres (px, py): a point
+    the footprint covers at some pose is that near its centre, so the rest cannot count. Why: testing every pose
+    against every remembered point was half the cost of an eval step; this O(N) cut leaves the count unchanged."""
+    reach += 1e-9  # rounding: keep a point on the bound
+    box = (x > px.min() - reach) & (x < px.max() + reach) & (y > py.min() - reach) & (y < py.max() + reach)
+    x, y = x[box], y[box]
+    if abs(w) > 1e-3:  # the centres lie on a circle of radius |v / w| about (0, v / w)
+        ring = np.abs(np.hypot(x, y - v / w) - abs(v / w)) < reach
+        x, y = x[ring], y[ring]
+    return x, y
 
 
 def _moved(points: np.ndarray, v: float, w: float, dt: float) -> np.ndarray:
