@@ -61,13 +61,11 @@ def safety_stop(config: RunConfig) -> SafetyStop | None:
     stop for a ranges policy). The same construction as the robot's, from the export contract's keys."""
     if config.safety.stop_m <= 0:
         return None
+    from ..sim.camera import contract_camera
     from ..sim.robot import LENGTH_M, WIDTH_M
 
-    cam = config.camera
-    camera = {"width": cam.width, "height": cam.height, "hfov_deg": cam.hfov_deg, "vfov_deg": cam.vfov_deg,
-              "tilt_down_deg": cam.tilt_deg, "mount_height_m": cam.mount_height_m, "mount_forward_m": cam.mount_forward_m}
-    return build_safety(asdict(config.safety), pipeline_params(cam, config.preprocess), camera, config.task.w_max,
-                        config.task.control_hz, (LENGTH_M, WIDTH_M))
+    return build_safety(asdict(config.safety), pipeline_params(config.camera, config.preprocess),
+                        contract_camera(config.camera), config.task.w_max, config.task.control_hz, (LENGTH_M, WIDTH_M))
 
 
 @dataclass

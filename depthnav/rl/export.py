@@ -22,7 +22,7 @@ import numpy as np
 import torch
 
 from .. import __version__
-from ..sim.camera import intrinsics
+from ..sim.camera import contract_camera
 from ..sim.robot import LENGTH_M, WIDTH_M
 from .checkpoint import load_policy, sha256
 from ..config.schema import RunConfig
@@ -104,9 +104,7 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
                       "gray_max_m": cam.gray_max_m},
         "sensor": {"model": "Intel RealSense D455", "depth_units_m": 0.001, "format": "uint16 millimetres, 0 = no data",
                    "min_range_m": cam.min_range_m, "max_range_m": cam.max_range_m},
-        "camera": {**intrinsics(cam, cam.width, cam.height), "hfov_deg": cam.hfov_deg, "vfov_deg": cam.vfov_deg,
-                   "mount_height_m": cam.mount_height_m, "mount_forward_m": cam.mount_forward_m,
-                   "tilt_down_deg": cam.tilt_deg},
+        "camera": contract_camera(cam),
         "limits": {"v_max": config.task.v_max, "w_max": config.task.w_max},
         "control_hz": config.task.control_hz,
         # the model's input stacks the preprocessed frames of steps t, t-stride, ... (newest first, history.py)

@@ -37,14 +37,19 @@ STEPS_PER_S = 10  # the arc check's poses per second of its horizon
 REACH_M = 1.0  # the arc check remembers obstacle pixels this near
 
 
+def row_tangents(params: PipelineParams, camera_rows: int, vfov_deg: float) -> np.ndarray:
+    """The tan of each output row's ray angle below the optical axis (the rows the pipeline keeps), shape (keep,)."""
+    rows = params.size[1] if params.resize else camera_rows
+    keep = params.keep_rows if params.crop else rows
+    fy = (rows / 2) / math.tan(math.radians(vfov_deg) / 2)
+    return (np.arange(keep) + 0.5 - rows / 2) / fy
+
+
 def floor_depth(params: PipelineParams, camera_rows: int, vfov_deg: float, tilt_deg: float, mount_height_m: float
                 ) -> np.ndarray:
     """The planar depth at which each row of the pipeline's output frame sees the flat floor (inf for a row at or
     above the horizon), from the camera's geometry; shape (rows, 1), to compare with a frame."""
-    rows = params.size[1] if params.resize else camera_rows
-    keep = params.keep_rows if params.crop else rows
-    fy = (rows / 2) / math.tan(math.radians(vfov_deg) / 2)
-    below = (np.arange(keep) + 0.5 - rows / 2) / fy  # tan of each row's ray angle below the optical axis
+    below = row_tangents(params, camera_rows, vfov_deg)
     tilt = math.radians(tilt_deg)
     drop = math.sin(tilt) + below * math.cos(tilt)  # downward component of the ray (planar z = 1)
     with np.errstate(divide="ignore"):
@@ -56,13 +61,10 @@ def ground_factors(params: PipelineParams, camera_rows: int, camera_cols: int, h
                    tilt_deg: float) -> tuple[np.ndarray, np.ndarray]:
     """Per row and per column of the output frame, the factors that put a pixel of planar depth d on the ground plane
     in the camera mount's frame: forward = d * rows_f (rows, 1), left = d * cols_f (1, cols)."""
-    rows, cols = (params.size[1], params.size[0]) if params.resize else (camera_rows, camera_cols)
-    keep = params.keep_rows if params.crop else rows
-    fy = (rows / 2) / math.tan(math.radians(vfov_deg) / 2)
+    cols = params.size[0] if params.resize else camera_cols
     fx = (cols / 2) / math.tan(math.radians(hfov_deg) / 2)
-    below = (np.arange(keep) + 0.5 - rows / 2) / fy
     tilt = math.radians(tilt_deg)
-    forward = math.cos(tilt) - below * math.sin(tilt)  # the ray's horizontal forward component (planar z = 1)
+    forward = math.cos(tilt) - row_tangents(params, camera_rows, vfov_deg) * math.sin(tilt)  # horizontal, planar z = 1
     left = -(np.arange(cols) + 0.5 - cols / 2) / fx
     return forward[:, None], left[None, :]
 

@@ -31,6 +31,14 @@ def intrinsics(camera: CameraConfig, width: int, height: int) -> dict[str, float
     return {"fx": fx, "fy": fy, "cx": width / 2, "cy": height / 2, "width": width, "height": height}
 
 
+def contract_camera(camera: CameraConfig) -> dict[str, float]:
+    """The export contract's "camera" keys: intrinsics of the native frame, FOV and mount (what the robot's
+    safety stop is built from, here and in the torch-free runtime)."""
+    return {**intrinsics(camera, camera.width, camera.height), "hfov_deg": camera.hfov_deg,
+            "vfov_deg": camera.vfov_deg, "mount_height_m": camera.mount_height_m,
+            "mount_forward_m": camera.mount_forward_m, "tilt_down_deg": camera.tilt_deg}
+
+
 class DepthCamera:
     """Renders depth from the robot's camera mount in one PyBullet client."""
 
