@@ -25,13 +25,13 @@ test: $(STAMP)
 # and 1 on 2026-12-17's machine, whose float rounding differs) at 57% and 60%, so one run is a gamble and two lost
 # once. Then four depth students of it (DAgger on the fast backend, near-range grayscale, the previous command as
 # two input planes with past-motion dropout 0.5, the first two rounds of 40k frames: curricula/student-early.yaml,
-# seeds 0-3, one after the other, ~4 min each here; four because the 150-min budget holds four with ~20 min spare). Then the student that does best on the same 200
-# validation episodes (depthnav pick, ~3.5 min a candidate; 60 episodes flattered every pick by up to 10 points) is
+# seeds 0-3, one after the other, ~3-4 min each here). Then the student that does best on the same 200 validation
+# episodes (depthnav pick, ~3.6 min a candidate; 60 episodes flattered every pick by up to 10 points) is
 # runs/student.pt. The candidates are both rounds of every seed (rounds/round0.pt, round1.pt): 30-episode checks
 # cannot tell rounds apart. Every part resumes if interrupted (make train again). The student pick drives every
 # candidate behind the safety stop (runtime/safety.py, chosen on validation: STOP_M) with its arc check (HORIZON_S,
 # chosen on other validation episodes, seeds 260-459), and the picked file keeps both in its config, so eval and
-# export apply them.
+# export apply them. The whole target took 119.7 min from scratch here on 2026-12-17 (README, section 0).
 TEACHER_SEEDS := 0 1 2
 SEEDS := 0 1 2 3
 ROUNDS := 0 1
