@@ -176,7 +176,7 @@ def _near_path(x: np.ndarray, y: np.ndarray, px: np.ndarray, py: np.ndarray, v: 
                ) -> tuple[np.ndarray, np.ndarray]:
     """The points within `reach` (the footprint's half diagonal) of the path of the poses' centres (px, py): a point
     the footprint covers at some pose is that near its centre, so the rest cannot count. Why: testing every pose
-    against every remembered point was half the cost of an eval step; this O(N) cut leaves the count unchanged."""
+    against every remembered point was a fifth of an eval step (profiled); this O(N) cut leaves the count unchanged."""
     reach += 1e-9  # rounding: keep a point on the bound
     box = (x > px.min() - reach) & (x < px.max() + reach) & (y > py.min() - reach) & (y < py.max() + reach)
     x, y = x[box], y[box]
