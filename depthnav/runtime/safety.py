@@ -59,14 +59,15 @@ def floor_depth(params: PipelineParams, camera_rows: int, vfov_deg: float, tilt_
 
 def ground_factors(params: PipelineParams, camera_rows: int, camera_cols: int, hfov_deg: float, vfov_deg: float,
                    tilt_deg: float) -> tuple[np.ndarray, np.ndarray]:
-    """Per row and per column of the output frame, the factors that put a pixel of planar depth d on the ground plane
-    in the camera mount's frame: forward = d * rows_f (rows, 1), left = d * cols_f (1, cols)."""
+    """Per pixel of the output frame, the factors that put a pixel of planar depth d on the ground plane in the
+    camera mount's frame: forward = d * forward_f, left = d * left_f, both of the frame's shape (rows, cols)."""
     cols = params.size[0] if params.resize else camera_cols
     fx = (cols / 2) / math.tan(math.radians(hfov_deg) / 2)
     tilt = math.radians(tilt_deg)
     forward = math.cos(tilt) - row_tangents(params, camera_rows, vfov_deg) * math.sin(tilt)  # horizontal, planar z = 1
     left = -(np.arange(cols) + 0.5 - cols / 2) / fx
-    return forward[:, None], left[None, :]
+    forward_f, left_f = np.broadcast_arrays(forward[:, None], left[None, :])
+    return forward_f.copy(), left_f.copy()
 
 
 def frame_depth(frame: np.ndarray, params: PipelineParams) -> np.ndarray:
@@ -93,8 +94,7 @@ class SafetyStop:
                  horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
                  mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
-        self.horizon_s, self.mount_forward_m = horizon_s, mount_forward_m  # the arc check
-        self.ground = None if ground is None else tuple(np.array(f) for f in np.broadcast_arrays(*ground))  # per pixel
+        self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
         self.dt = dt
         self.points = np.zeros((2, 0))  # the arc check's ground points of recent frames, oldest first
