@@ -13,7 +13,7 @@ ppo:
   policy_lr: 1.0e-4  # teacher-progress.yaml: 3e-4 clipped 25-30% of samples per update late in the run (approx KL 0.03)
   value_lr: 1.0e-3
   envs_per_worker: 16
-  threads: 1  # a 256-wide MLP's update gains nothing from a second thread; on a busy machine 2 threads made it 15x slower
+  threads: 2  # actor and critic on a thread each (ppo.py): the weights of one thread, 1.4x faster with both cores free
 task:
   max_episode_steps: 1000
   # teacher.yaml's policy learned to shuttle: 52-60% of validation episodes timed out driving back and forth

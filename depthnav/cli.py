@@ -314,6 +314,8 @@ def _print_report(report: dict) -> None:
             ("mean |angular velocity|", f"{report['mean_abs_angular_velocity']:.3f} rad/s"),
             ("spin rate", f"{report['spin_rate']:.1%}"),
             ("decision time p50 / p99", f"{report['decision_ms_p50']:.3f} / {report['decision_ms_p99']:.3f} ms"),
+            ("wall time", f"{report['wall_s']:.0f} s on {report['workers']} worker(s), "
+                          f"{report['env_steps_per_s']:.0f} env steps/s ({report['sim']})"),
             ("checkpoint", str(report["checkpoint"]))]
     if report.get("by_family"):
         rows.insert(4, ("success by family", ", ".join(f"{f} {c['success']}/{sum(c.values())}"

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 
+import pytest
+
 from typer.testing import CliRunner
 
 from depthnav.cli import app
@@ -47,6 +49,7 @@ def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
     assert r["sim"]["procedural_ranges_steps_per_s"] > r["sim"]["procedural_depth_steps_per_s"] > 0  # no render
     t = r["train"]
     assert t["collection_steps_per_s"] > 0 and t["update_steps_per_s"] > 0 and t["total_steps_per_s"] > 0
+    assert t["update_share"] == pytest.approx(t["total_steps_per_s"] / t["update_steps_per_s"])
 
 
 def test_bench_refuses_other_devices():

@@ -90,6 +90,7 @@ def test_baselines_solve_a_simple_world(tmp_path, kind):
     results, timing = ev.evaluate(spec, ev.make_controller(kind, spec), episodes=5, seed=0)
     assert sum(r.outcome == "success" for r in results) >= 4, [r.outcome for r in results]
     assert timing["decision_ms_p50"] > 0
+    assert timing["workers"] == 1 and timing["env_steps_per_s"] * timing["wall_s"] == pytest.approx(sum(r.steps for r in results))
 
 
 def test_the_expert_leads_to_the_goal_from_poses_off_any_path(tmp_path):

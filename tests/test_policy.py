@@ -24,6 +24,27 @@ def test_architecture_and_flatten_size():
     assert not set(map(id, policy.actor_parameters())) & set(map(id, policy.critic_parameters()))
 
 
+def test_pooling_before_the_relu_gives_the_papers_order_values_and_gradients_to_the_bit():
+    torch.manual_seed(3)
+    for channels in (1, 3):
+        policy = ActorCritic(NetworkConfig(), (channels, 27, 64), 0.22, 0.5).to(memory_format=torch.channels_last)
+        convs = policy.actor_trunk[0]
+        paper = torch.nn.Sequential(convs[0], torch.nn.ReLU(), torch.nn.MaxPool2d(2), convs[3], torch.nn.ReLU(),
+                                    torch.nn.MaxPool2d(2), torch.nn.Flatten())  # the same conv layers, conv -> ReLU -> pool
+        obs = torch.randn(64, channels, 27, 64).contiguous(memory_format=torch.channels_last)
+        weights = torch.randn(policy.flatten_size)
+        answers = []
+        for net in (convs, paper):
+            policy.zero_grad(set_to_none=True)
+            out = net(obs)
+            (out * weights).sum().backward()
+            answers.append((out.detach(), [p.grad.clone() for p in convs.parameters()]))
+        (ours, our_grads), (theirs, their_grads) = answers
+        assert torch.equal(ours, theirs)
+        assert all(torch.equal(a, b) for a, b in zip(our_grads, their_grads))
+        assert (ours == 0).any() and (ours > 0).any()  # the ReLU cut some values: the comparison covers it
+
+
 def test_sampled_actions_stay_in_the_robots_ranges():
     policy = make_policy()
     obs = torch.randn(512, 1, 27, 64) * 3

@@ -70,6 +70,29 @@ def test_ppo_learns_a_trivial_continuous_task():
     assert after > -0.02, (before, after)  # within ~0.02 m/s and ~0.05 rad/s of the best action
 
 
+def test_the_update_on_two_threads_gives_one_threads_weights_to_the_bit():
+    from dataclasses import replace
+
+    torch.set_num_threads(1)
+    rng = np.random.default_rng(0)
+    buf = RolloutBuffer(64, 4, FakeEnv.shape)
+    buf.obs[:] = rng.uniform(-1, 1, buf.obs.shape)
+    buf.u[:] = rng.normal(size=buf.u.shape)
+    buf.log_prob[:] = rng.normal(size=buf.log_prob.shape) - 2
+    batch = buf.flat(rng.normal(size=(64, 4)).astype(np.float32), rng.normal(size=(64, 4)).astype(np.float32))
+    weights = []
+    for threads in (1, 2):
+        torch.manual_seed(0)
+        policy = ActorCritic(NetworkConfig(), FakeEnv.shape, 0.22, 0.5).to(memory_format=torch.channels_last)
+        ppo = PPOConfig(rollout_steps=256, minibatch_size=64, epochs=2, threads=threads, policy_lr=1e-3)
+        optimizer = make_optimizer(policy, ppo)
+        stats = [ppo_update(policy, optimizer, batch, ppo), ppo_update(policy, optimizer, batch, replace(ppo, threads=threads), False)]
+        weights.append(([p.detach().clone() for p in policy.parameters()], stats))
+    (ones, one_stats), (twos, two_stats) = weights
+    assert all(torch.equal(a, b) for a, b in zip(ones, twos)) and one_stats == two_stats
+    assert one_stats[0].approx_kl != 0 and one_stats[1].policy_loss != 0  # the warm-up still reports the actor's figures
+
+
 def test_collection_bootstraps_a_truncated_episode_from_its_final_observation(tiny_curriculum, tmp_path, monkeypatch):
     """Inside Trainer.collect: at a step-limit truncation next_values holds V(final obs), not V(reset obs)."""
     import torch

@@ -253,7 +253,9 @@ class PPOConfig:
     adam_eps: float = 1e-5
     workers: int = 0  # worker processes; 0 = one per CPU core (resolved and saved when a run starts)
     envs_per_worker: int = 4  # more envs per step batch the policy's inference (a batch of 8 costs what 2 do)
-    threads: int = 2  # torch threads for the update (fixed, since exact resume needs the same count)
+    # the update's threads: 2 runs the critic's half beside the actor's, one torch thread each (ppo.py); 1 and 2
+    # give the same weights to the bit
+    threads: int = 2
     # `privileged`: an asymmetric critic (Pinto et al. 2017) on the teacher's observation (the map ranges that
     # `observation`'s ray keys describe) while the actor sees depth; only the actor is exported
     critic: Literal["same", "privileged"] = "same"

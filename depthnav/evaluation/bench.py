@@ -257,7 +257,8 @@ def train_figures(curriculum: Path, rollouts: int, sim: str = "pybullet") -> dic
     c, u = float(np.median(collect)), float(np.median(update))
     return {"sim": sim, "rollout_steps": n, "epochs": config.ppo.epochs, "minibatch": config.ppo.minibatch_size,
             "workers": trainer.workers, "envs": trainer.n_envs, "update_threads": config.ppo.threads,
-            "collection_steps_per_s": n / c, "update_steps_per_s": n / u, "total_steps_per_s": n / (c + u)}
+            "collection_steps_per_s": n / c, "update_steps_per_s": n / u, "total_steps_per_s": n / (c + u),
+            "update_share": u / (c + u)}  # the PPO update's share of the wall time: where it is the bound
 
 
 def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, quick: bool,

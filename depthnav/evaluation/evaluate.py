@@ -206,7 +206,9 @@ def evaluate(spec: EnvSpec, controller: Controller, episodes: int, seed: int,
              progress: Callable[[int], None] | None = None, on_step: Callable | None = None, workers: int = 1
              ) -> tuple[list[EpisodeResult], dict[str, float]]:
     """Run episodes seed .. seed + episodes - 1, over `workers` processes (1: in this process; a video's
-    on_step needs 1); also time the controller's decisions (ms per step, median and p99)."""
+    on_step needs 1); also time the controller's decisions (ms per step, median and p99) and the whole run
+    (wall seconds, env steps per second: what a faster backend buys)."""
+    started = time.perf_counter()
     seeds = list(range(seed, seed + episodes))
     results: list[EpisodeResult] = []
     timings: list[float] = []
@@ -230,10 +232,12 @@ def evaluate(spec: EnvSpec, controller: Controller, episodes: int, seed: int,
                 timings += ms
                 if progress:
                     progress(i + 1)
+    wall_s = time.perf_counter() - started
     ms = np.array(timings)
     hz = spec.task.control_hz
     return results, {"decision_ms_p50": float(np.median(ms)), "decision_ms_p99": float(np.percentile(ms, 99)),
-                     "cpu_percent_at_control_rate": float(np.median(ms) * hz / 10.0)}
+                     "cpu_percent_at_control_rate": float(np.median(ms) * hz / 10.0), "wall_s": wall_s,
+                     "workers": 1 if workers <= 1 or on_step is not None else workers, "env_steps_per_s": sum(r.steps for r in results) / wall_s}
 
 
 _WORKER: dict[str, Any] = {}  # the env and controller of this (worker) process

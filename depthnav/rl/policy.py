@@ -36,14 +36,18 @@ torch.distributions.Distribution.set_default_validate_args(False)  # argument ch
 def conv_trunk(net: NetworkConfig, input_shape: tuple[int, ...]) -> tuple[nn.Sequential, int]:
     """Conv -> ReLU -> max-pool, twice, then FC 512 -> 256; returns the trunk and the flatten size.
 
+    The pool runs before the ReLU: max and ReLU commute (both monotone), so values and gradients are the same to
+    the bit, and the ReLU and its backward touch a quarter of the pixels (a 256-sample PPO minibatch's forward and
+    backward of the one-channel trunk: 44 -> 23 ms on one thread).
+
     A flat input (the privileged teacher's ranges) gets the same FC layers without the convolutions.
     """
     if len(input_shape) == 1:
         return nn.Sequential(nn.Linear(input_shape[0], net.fc1), nn.ReLU(), nn.Linear(net.fc1, net.fc2), nn.ReLU()), input_shape[0]
     k1, k2 = net.conv1_kernel, net.conv2_kernel
     convs = nn.Sequential(
-        nn.Conv2d(input_shape[0], net.conv1_channels, k1, net.conv1_stride, k1 // 2), nn.ReLU(), nn.MaxPool2d(2),
-        nn.Conv2d(net.conv1_channels, net.conv2_channels, k2, 1, k2 // 2), nn.ReLU(), nn.MaxPool2d(2),
+        nn.Conv2d(input_shape[0], net.conv1_channels, k1, net.conv1_stride, k1 // 2), nn.MaxPool2d(2), nn.ReLU(),
+        nn.Conv2d(net.conv1_channels, net.conv2_channels, k2, 1, k2 // 2), nn.MaxPool2d(2), nn.ReLU(),
         nn.Flatten(),
     )
     with torch.no_grad():
@@ -114,7 +118,7 @@ class ActorCritic(nn.Module):
         value = None if critic_obs is None else self.value(critic_obs)
         return self.squash(u), u, dist.log_prob(u).sum(-1), value
 
-    @torch.no_grad()
+    @torch.inference_mode()  # returns numpy, so no autograd bookkeeping at all (~10% of a batch-1 call; same values)
     def act_one(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
         """(v, w) of one observation from the actor alone (no critic pass, which `act` makes): the squashed
         mean, or a sample; the same actions `act` gives."""

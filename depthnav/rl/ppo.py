@@ -6,6 +6,7 @@ collision (termination) does not. That is the one place CleanRL's continuous PPO
 
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -86,33 +87,69 @@ def ppo_update(policy: ActorCritic, optimizer: torch.optim.Optimizer, batch: dic
     """ppo.epochs passes over the batch in shuffled minibatches (torch's global RNG: part of the checkpoint).
 
     train_actor=False (a critic warm-up) fits the value alone: the actor's weights and Adam state stay put.
+    With ppo.threads >= 2 the critic's loss and backward run on a second thread beside the actor's (the two
+    networks share nothing), each op on one torch thread: the weights are those of one thread to the bit, which
+    torch's own two intra-op threads do not give. The caller sets torch's thread count (1 for this).
     """
     n = batch["obs"].shape[0]
     sums = np.zeros(5)
     count = 0
-    for _ in range(ppo.epochs):
-        order = torch.randperm(n)
-        for start in range(0, n - ppo.minibatch_size + 1, ppo.minibatch_size):
-            idx = order[start : start + ppo.minibatch_size]
-            log_prob, entropy, value = policy.evaluate(batch["obs"][idx], batch["u"][idx], batch["critic_obs"][idx])
-            adv = batch["advantages"][idx]
-            adv = (adv - adv.mean()) / (adv.std() + 1e-8)
-            log_ratio = log_prob - batch["log_prob"][idx]
-            ratio = log_ratio.exp()
-            policy_loss = -torch.min(ratio * adv, ratio.clamp(1 - ppo.clip, 1 + ppo.clip) * adv).mean()
-            value_loss = 0.5 * (value - batch["returns"][idx]).pow(2).mean()
-            entropy_mean = entropy.mean()
-            loss = policy_loss + value_loss - ppo.entropy_coef * entropy_mean if train_actor else value_loss
-            if not torch.isfinite(loss):
-                raise TrainingDiverged(f"loss became {loss.item()} (policy {policy_loss.item()}, value {value_loss.item()})")
-            optimizer.zero_grad(set_to_none=True)
-            loss.backward()
-            nn.utils.clip_grad_norm_(policy.actor_parameters(), ppo.max_grad_norm)
-            nn.utils.clip_grad_norm_(policy.critic_parameters(), ppo.max_grad_norm)
-            optimizer.step()
-            with torch.no_grad():
-                kl = ((ratio - 1) - log_ratio).mean().item()
-                clipped = ((ratio - 1).abs() > ppo.clip).float().mean().item()
-            sums += [policy_loss.item(), value_loss.item(), entropy_mean.item(), kl, clipped]
-            count += 1
+    helper = ThreadPoolExecutor(1) if ppo.threads >= 2 and train_actor else None
+    try:
+        for _ in range(ppo.epochs):
+            order = torch.randperm(n)
+            for start in range(0, n - ppo.minibatch_size + 1, ppo.minibatch_size):
+                idx = order[start : start + ppo.minibatch_size]
+                obs = batch["obs"][idx]
+                critic_obs = obs if batch["critic_obs"] is batch["obs"] else batch["critic_obs"][idx]  # gathered once
+                optimizer.zero_grad(set_to_none=True)
+                critic = helper.submit(_critic_step, policy, batch, idx, critic_obs, ppo) if helper else None
+                policy_loss, entropy_mean, kl, clipped = _actor_step(policy, batch, idx, obs, ppo, train_actor)
+                value_loss = critic.result() if critic else _critic_step(policy, batch, idx, critic_obs, ppo)
+                optimizer.step()
+                sums += [policy_loss.item(), value_loss.item(), entropy_mean.item(), kl, clipped]
+                count += 1
+    finally:
+        if helper:
+            helper.shutdown()
     return UpdateStats(*(sums / max(count, 1)).tolist())
+
+
+def _actor_step(policy: ActorCritic, batch: dict[str, torch.Tensor], idx: torch.Tensor, obs: torch.Tensor,
+                ppo: PPOConfig, train: bool) -> tuple[torch.Tensor, torch.Tensor, float, float]:
+    """The clipped surrogate (and entropy bonus) of one minibatch; if train, its backward and the actor's clipped
+    gradient (else only the statistics, for a critic warm-up's report)."""
+    with torch.set_grad_enabled(train):
+        dist = policy.distribution(obs)
+        log_prob, entropy = dist.log_prob(batch["u"][idx]).sum(-1), dist.entropy().sum(-1)
+        adv = batch["advantages"][idx]
+        adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+        log_ratio = log_prob - batch["log_prob"][idx]
+        ratio = log_ratio.exp()
+        policy_loss = -torch.min(ratio * adv, ratio.clamp(1 - ppo.clip, 1 + ppo.clip) * adv).mean()
+        entropy_mean = entropy.mean()
+    if train:
+        loss = policy_loss - ppo.entropy_coef * entropy_mean
+        _check_finite(loss, "policy")
+        loss.backward()
+        nn.utils.clip_grad_norm_(policy.actor_parameters(), ppo.max_grad_norm)
+    with torch.no_grad():
+        kl = ((ratio - 1) - log_ratio).mean().item()
+        clipped = ((ratio - 1).abs() > ppo.clip).float().mean().item()
+    return policy_loss, entropy_mean, kl, clipped
+
+
+def _critic_step(policy: ActorCritic, batch: dict[str, torch.Tensor], idx: torch.Tensor, critic_obs: torch.Tensor,
+                 ppo: PPOConfig) -> torch.Tensor:
+    """The value loss of one minibatch, its backward and the critic's clipped gradient."""
+    value = policy.value(critic_obs)
+    value_loss = 0.5 * (value - batch["returns"][idx]).pow(2).mean()
+    _check_finite(value_loss, "value")
+    value_loss.backward()
+    nn.utils.clip_grad_norm_(policy.critic_parameters(), ppo.max_grad_norm)
+    return value_loss
+
+
+def _check_finite(loss: torch.Tensor, name: str) -> None:
+    if not torch.isfinite(loss):
+        raise TrainingDiverged(f"loss became {loss.item()} (the {name} loss)")

@@ -188,7 +188,7 @@ class Trainer:
         return buf.flat(adv, ret), obs
 
     def update(self, batch: dict[str, torch.Tensor]) -> UpdateStats:
-        torch.set_num_threads(self.config.ppo.threads)
+        torch.set_num_threads(1)  # ppo.threads is the update's own: one torch thread for each of actor and critic
         warmup = self.progress.update < self.config.ppo.critic_warmup_updates
         stats = ppo_update(self.policy, self.optimizer, batch, self.config.ppo, train_actor=not warmup)
         self.progress.update += 1
