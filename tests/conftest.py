@@ -32,7 +32,7 @@ ppo: {rollout_steps: 64, minibatch_size: 32, epochs: 2, workers: 2, envs_per_wor
 task: {max_episode_steps: 10}
 stages:
   - {name: first, world: maze, max_steps: 192}
-  - {name: second, world: corridor, max_steps: 192}
+  - {name: second, world: corridor, max_steps: 192, sim: fast}  # collected in the workers (VecEnv.rollout)
 """
 
 

@@ -136,3 +136,62 @@ def test_collection_bootstraps_a_truncated_episode_from_its_final_observation(ti
             v_reset = trainer.policy.value(torch.from_numpy(reset[None])).item()
             assert captured["next_values"][t, i] == pytest.approx(v_final, abs=1e-5)
             assert v_final != pytest.approx(v_reset, abs=1e-7)
+
+
+def test_a_rollout_collected_in_the_workers_replays_step_by_step_in_one_env(tiny_curriculum, tmp_path, monkeypatch):
+    """The fast backend's rollout (VecEnv.rollout): every env's frames, rewards and episode ends are what stepping
+    a fresh env with the recorded actions gives; u, log N(u), V and the bootstrap values are the policy's."""
+    from depthnav.rl import train as training
+    from depthnav.config.schema import load_run_config
+    from depthnav.envs.vecenv import VecEnv
+
+    config = load_run_config(tiny_curriculum)
+    stage = config.stages[1]
+    assert stage.sim == "fast"
+    captured = {}
+    real_gae = training.compute_gae
+
+    def gae(rewards, values, next_values, terminated, truncated, gamma, lam):
+        captured.update(next_values=next_values.copy())
+        return real_gae(rewards, values, next_values, terminated, truncated, gamma, lam)
+
+    monkeypatch.setattr(training, "compute_gae", gae)
+    torch.manual_seed(0)
+    trainer = training.Trainer(config, tmp_path, training.Progress(max_steps=None), lambda r: None)
+    spec = training.env_spec(config, stage)
+    seeds = training.stage_seeds(config, 1, trainer.n_envs)
+    vec = VecEnv(spec, trainer.workers, config.ppo.envs_per_worker)
+    try:
+        obs = vec.reset(seeds)
+        rng_state = torch.get_rng_state()
+        batch, last_obs = trainer.collect(vec, obs, stage)
+    finally:
+        vec.close()
+    torch.set_rng_state(rng_state)
+    steps, n = config.ppo.rollout_steps // trainer.n_envs, trainer.n_envs
+    noise = torch.randn(steps, n, 2)
+    flat = lambda key: batch[key].reshape(steps, n, *batch[key].shape[1:])  # noqa: E731
+    obs_t, u_t = flat("obs"), flat("u")
+    assert trainer.progress.step == steps * n and trainer.progress.episodes > 0
+    policy = trainer.policy
+    with torch.no_grad():
+        dist = policy.distribution(batch["obs"])
+        assert torch.allclose(batch["u"], dist.mean + dist.stddev * noise.reshape(-1, 2), atol=1e-5)
+        assert torch.allclose(batch["log_prob"], dist.log_prob(batch["u"]).sum(-1), atol=1e-4)
+    ends = 0
+    for i in range(n):
+        env = spec.make()
+        frame = env.reset(seed=seeds[i])[0]
+        for t in range(steps):
+            assert np.array_equal(frame, obs_t[t, i].numpy()), (t, i)
+            action = policy.squash(u_t[t, i][None])[0].numpy()
+            frame, _, terminated, truncated, _ = env.step(action)
+            if terminated or truncated:
+                ends += 1
+                with torch.no_grad():
+                    v_final = policy.value(torch.from_numpy(frame[None])).item()
+                assert captured["next_values"][t, i] == pytest.approx(v_final, abs=1e-5)
+                frame = env.reset()[0]
+        assert np.array_equal(frame, last_obs[i])
+        env.close()
+    assert ends == trainer.progress.episodes

@@ -5,6 +5,11 @@ truncation bootstrap) and the episode's summary; for a privileged spec (an asymm
 teacher's observation of each, which the critic reads. Their whole state can be read and restored, which is
 what makes `depthnav resume` exact. Workers are started with "spawn" (no forked torch threads) and
 exit when the trainer's end of the pipe closes, so a killed trainer leaves no orphans.
+
+`rollout` (the fast backend's path) has each worker run the policy on its own envs' frames for a whole rollout:
+one batched inference per step in every worker at once, and one pipe message per rollout instead of two per step.
+The trainer sends the weights and the sampling noise (drawn from its own RNG, so resume stays exact); only then do
+the workers import torch.
 """
 
 from __future__ import annotations
@@ -134,6 +139,8 @@ def _answer(conn: Any, slots: list[_Slot], cmd: str, arg: Any) -> bool:
         conn.send(_each(slots, lambda s, seed: s.reset(seed), arg))
     elif cmd == "step":
         conn.send(_each(slots, lambda s, action: s.step(action), arg))
+    elif cmd == "rollout":
+        conn.send(_rollout(slots, *arg))
     elif cmd == "critic_obs":
         conn.send(_each(slots, lambda s, _: s.critic_obs(), [None] * len(slots)))
     elif cmd == "get_state":
@@ -146,6 +153,47 @@ def _answer(conn: Any, slots: list[_Slot], cmd: str, arg: Any) -> bool:
     else:
         raise ValueError(f"unknown worker command '{cmd}'")
     return True
+
+
+_POLICY: dict[str, Any] = {}  # this worker's copy of the trainer's policy (rollout), built on first use
+
+
+def _rollout(slots: list[_Slot], policy: dict[str, Any], obs: np.ndarray, noise: np.ndarray) -> dict[str, Any]:
+    """len(noise) steps of this worker's envs under the policy: u = mean + std * noise (the trainer's draws), a
+    batched actor pass per step on one torch thread. Returns the rollout's arrays (steps x envs), each finished
+    episode as (step, env, summary) with its final observation, and the last observation. The critic's values are
+    left to the trainer, which computes them in large batches while the workers wait."""
+    import torch
+
+    from ..rl.policy import ActorCritic
+
+    torch.set_num_threads(1)
+    if _POLICY.get("shape") != policy["shape"]:
+        net = ActorCritic(policy["network"], policy["shape"], policy["v_max"], policy["w_max"])
+        _POLICY.update(shape=policy["shape"], net=net.to(memory_format=torch.channels_last))
+    net = _POLICY["net"]
+    net.load_state_dict(policy["state_dict"])
+    steps, k = noise.shape[:2]
+    out = {"obs": np.zeros((steps, *obs.shape), np.float32), "u": np.zeros((steps, k, 2), np.float32),
+           "log_prob": np.zeros((steps, k), np.float32), "rewards": np.zeros((steps, k), np.float32), "terminated": np.zeros((steps, k), np.float32),
+           "truncated": np.zeros((steps, k), np.float32), "episodes": []}
+    finals = []
+    with torch.inference_mode():
+        for t in range(steps):
+            x = torch.from_numpy(obs)
+            dist = net.distribution(x)
+            u = dist.mean + dist.stddev * torch.from_numpy(noise[t])
+            out["obs"][t], out["u"][t] = obs, u.numpy()
+            out["log_prob"][t] = dist.log_prob(u).sum(-1).numpy()
+            results = _each(slots, lambda slot, a: slot.step(a), list(net.squash(u).numpy()))
+            obs = np.stack([r[0] for r in results])
+            for i, (_, reward, terminated, truncated, episode, final_obs, _) in enumerate(results):
+                out["rewards"][t, i], out["terminated"][t, i], out["truncated"][t, i] = reward, terminated, truncated
+                if episode is not None:
+                    out["episodes"].append((t, i, episode))
+                    finals.append(final_obs)
+    out["final_obs"], out["last_obs"] = finals, obs
+    return out
 
 
 class VecEnv:
@@ -204,6 +252,14 @@ class VecEnv:
 
     def step(self, actions: np.ndarray) -> list[tuple]:
         return self._call("step", list(actions))
+
+    def rollout(self, policy: dict[str, Any], obs: np.ndarray, noise: np.ndarray) -> list[dict[str, Any]]:
+        """Every worker collects len(noise) steps of its envs from obs under the policy (see `_rollout`);
+        noise is (steps, envs, 2). One answer per worker, in env order."""
+        k = self.per_worker
+        for w, conn in enumerate(self.conns):
+            conn.send(("rollout", (policy, obs[w * k : (w + 1) * k], noise[:, w * k : (w + 1) * k])))
+        return self._gather()
 
     def critic_obs(self) -> np.ndarray:
         """Each env's teacher observation now (privileged specs): after a reset or a restored state."""

@@ -155,6 +155,8 @@ class Trainer:
         return self.progress.max_steps is not None and self.progress.step >= self.progress.max_steps
 
     def collect(self, vec: VecEnv, obs: np.ndarray, stage: StageConfig) -> tuple[dict[str, torch.Tensor], np.ndarray]:
+        if stage.sim == "fast" and not self.critic_shape:
+            return self.collect_in_workers(vec, obs, stage)
         cfg, pr = self.config, self.progress
         steps = max(1, cfg.ppo.rollout_steps // self.n_envs)
         buf = RolloutBuffer(steps, self.n_envs, self.obs_shape, self.critic_shape)
@@ -186,6 +188,51 @@ class Trainer:
         adv, ret = compute_gae(buf.rewards, buf.values, buf.next_values, buf.terminated, buf.truncated,
                                cfg.ppo.gamma, cfg.ppo.gae_lambda)
         return buf.flat(adv, ret), obs
+
+    def collect_in_workers(self, vec: VecEnv, obs: np.ndarray, stage: StageConfig
+                           ) -> tuple[dict[str, torch.Tensor], np.ndarray]:
+        """The fast backend's rollout: each worker runs the policy on its own envs (VecEnv.rollout), from sampling
+        noise this process draws; the episodes are logged in the order the step loop of `collect` logs them."""
+        cfg, pr = self.config, self.progress
+        steps = max(1, cfg.ppo.rollout_steps // self.n_envs)
+        noise = torch.randn(steps, self.n_envs, 2).numpy()
+        policy = {"network": cfg.network, "shape": self.obs_shape, "v_max": cfg.task.v_max, "w_max": cfg.task.w_max,
+                  "state_dict": self.policy.state_dict()}
+        parts = vec.rollout(policy, obs, noise)
+        buf = RolloutBuffer(steps, self.n_envs, self.obs_shape)
+        for name in ("obs", "u", "log_prob", "rewards", "terminated", "truncated"):
+            getattr(buf, name)[:] = np.concatenate([part[name] for part in parts], axis=1)
+        ended = []  # (t, env, summary, final observation) of every finished episode, in the step loop's order
+        for w, part in enumerate(parts):
+            for (t, i, episode), final in zip(part["episodes"], part["final_obs"]):
+                ended.append((t, w * vec.per_worker + i, episode, final))
+        ended.sort(key=lambda e: (e[0], e[1]))
+        last_obs = np.concatenate([part["last_obs"] for part in parts])
+        torch.set_num_threads(self.workers)  # the workers wait: the critic's values in large batches on their cores
+        frames = np.concatenate([buf.obs.reshape(-1, *self.obs_shape), last_obs] + [e[3][None] for e in ended])
+        values = self.values(frames)
+        buf.values[:] = values[: steps * self.n_envs].reshape(steps, self.n_envs)
+        buf.next_values[:-1] = buf.values[1:]
+        buf.next_values[-1] = values[steps * self.n_envs : (steps + 1) * self.n_envs]
+        for (t, i, _, _), value in zip(ended, values[(steps + 1) * self.n_envs :]):
+            buf.next_values[t, i] = value
+        done = iter(ended + [(steps, 0, None, None)])
+        following = next(done)
+        for t in range(steps):
+            while following[0] == t:
+                self.log_episode(stage, following[2])
+                following = next(done)
+            pr.step += self.n_envs
+            pr.stage_steps += self.n_envs
+        adv, ret = compute_gae(buf.rewards, buf.values, buf.next_values, buf.terminated, buf.truncated,
+                               cfg.ppo.gamma, cfg.ppo.gae_lambda)
+        return buf.flat(adv, ret), last_obs
+
+    @torch.no_grad()
+    def values(self, frames: np.ndarray, chunk: int = 1024) -> np.ndarray:
+        """V of many frames, a chunk at a time."""
+        return np.concatenate([self.policy.value(torch.from_numpy(frames[i : i + chunk])).numpy()
+                               for i in range(0, len(frames), chunk)])
 
     def update(self, batch: dict[str, torch.Tensor]) -> UpdateStats:
         torch.set_num_threads(1)  # ppo.threads is the update's own: one torch thread for each of actor and critic
