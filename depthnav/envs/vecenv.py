@@ -168,16 +168,16 @@ def _rollout(slots: list[_Slot], policy: dict[str, Any], obs: np.ndarray, noise:
     from ..rl.policy import ActorCritic
 
     torch.set_num_threads(1)
-    if _POLICY.get("shape") != policy["shape"]:
-        net = ActorCritic(policy["network"], policy["shape"], policy["v_max"], policy["w_max"])
-        _POLICY.update(shape=policy["shape"], net=net.to(memory_format=torch.channels_last))
+    build = (policy["network"], policy["shape"], policy["v_max"], policy["w_max"])
+    if _POLICY.get("build") != build:
+        _POLICY.update(build=build, net=ActorCritic(*build).to(memory_format=torch.channels_last))
     net = _POLICY["net"]
     net.load_state_dict(policy["state_dict"])
     steps, k = noise.shape[:2]
-    out = {"obs": np.zeros((steps, *obs.shape), np.float32), "u": np.zeros((steps, k, 2), np.float32),
-           "log_prob": np.zeros((steps, k), np.float32), "rewards": np.zeros((steps, k), np.float32), "terminated": np.zeros((steps, k), np.float32),
-           "truncated": np.zeros((steps, k), np.float32), "episodes": []}
-    finals = []
+    out: dict[str, Any] = {name: np.zeros((steps, k, *shape), np.float32) for name, shape in
+                           (("obs", obs.shape[1:]), ("u", (2,)), ("log_prob", ()), ("rewards", ()),
+                            ("terminated", ()), ("truncated", ()))}
+    out["episodes"], finals = [], []
     with torch.inference_mode():
         for t in range(steps):
             x = torch.from_numpy(obs)
