@@ -511,7 +511,10 @@ def _print_bench(r: dict) -> None:
             t = r[key]
             console.print(f"train on {t['sim']} ({t['workers']} workers x {t['envs'] // t['workers']} envs, rollout "
                           f"{t['rollout_steps']}, {t['epochs']} epochs): total {t['total_steps_per_s']:.0f} steps/s, "
-                          f"collection {t['collection_steps_per_s']:.0f}, update {t['update_steps_per_s']:.0f}")
+                          f"collection {t['collection_steps_per_s']:.0f}, update {t['update_steps_per_s']:.0f} "
+                          f"({t['update_share']:.0%} of the wall time)"
+                          + (f"; the trainer's step loop collects {t['collection_trainer_loop_steps_per_s']:.0f}"
+                             if "collection_trainer_loop_steps_per_s" in t else ""))
 
 
 @app.command()

@@ -50,6 +50,7 @@ def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
     t = r["train"]
     assert t["collection_steps_per_s"] > 0 and t["update_steps_per_s"] > 0 and t["total_steps_per_s"] > 0
     assert t["update_share"] == pytest.approx(t["total_steps_per_s"] / t["update_steps_per_s"])
+    assert "collection_trainer_loop_steps_per_s" not in t and r["train_fast"]["collection_trainer_loop_steps_per_s"] > 0
 
 
 def test_bench_refuses_other_devices():

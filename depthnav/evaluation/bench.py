@@ -230,7 +230,8 @@ def procedural_figures(resets: int) -> dict[str, Any]:
 
 def train_figures(curriculum: Path, rollouts: int, sim: str = "pybullet") -> dict[str, Any]:
     """Training throughput with the curriculum's schedule (first stage, on backend `sim`): collection,
-    update and total steps/s."""
+    update and total steps/s. On the fast backend (collected in the workers) also the collection of the trainer's
+    own step loop over the same envs, in turns with it: what the workers' rollout buys."""
     from ..config.schema import load_run_config
     from ..rl.train import Progress, Trainer, env_spec, stage_seeds
     from ..envs.vecenv import VecEnv
@@ -242,7 +243,7 @@ def train_figures(curriculum: Path, rollouts: int, sim: str = "pybullet") -> dic
         vec = VecEnv(env_spec(config, stage), trainer.workers, config.ppo.envs_per_worker)
         try:
             obs = vec.reset(stage_seeds(config, 0, trainer.n_envs))
-            collect, update = [], []
+            collect, update, loop = [], [], []
             for _ in range(rollouts):
                 t0 = time.perf_counter()
                 batch, obs = trainer.collect(vec, obs, stage)
@@ -251,14 +252,20 @@ def train_figures(curriculum: Path, rollouts: int, sim: str = "pybullet") -> dic
                 t2 = time.perf_counter()
                 collect.append(t1 - t0)
                 update.append(t2 - t1)
+                if sim == "fast":  # a stage that says pybullet takes the trainer's step loop, here over fast envs
+                    _, obs = trainer.collect(vec, obs, replace(stage, sim="pybullet"))
+                    loop.append(time.perf_counter() - t2)
         finally:
             vec.close()
     n = config.ppo.rollout_steps
     c, u = float(np.median(collect)), float(np.median(update))
-    return {"sim": sim, "rollout_steps": n, "epochs": config.ppo.epochs, "minibatch": config.ppo.minibatch_size,
-            "workers": trainer.workers, "envs": trainer.n_envs, "update_threads": config.ppo.threads,
-            "collection_steps_per_s": n / c, "update_steps_per_s": n / u, "total_steps_per_s": n / (c + u),
-            "update_share": u / (c + u)}  # the PPO update's share of the wall time: where it is the bound
+    out = {"sim": sim, "rollout_steps": n, "epochs": config.ppo.epochs, "minibatch": config.ppo.minibatch_size,
+           "workers": trainer.workers, "envs": trainer.n_envs, "update_threads": config.ppo.threads,
+           "collection_steps_per_s": n / c, "update_steps_per_s": n / u, "total_steps_per_s": n / (c + u),
+           "update_share": u / (c + u)}  # the PPO update's share of the wall time: where it is the bound
+    if loop:
+        out["collection_trainer_loop_steps_per_s"] = n / float(np.median(loop))
+    return out
 
 
 def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, quick: bool,
