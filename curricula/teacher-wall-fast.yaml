@@ -1,0 +1,45 @@
+# teacher-wall.yaml on the fast backend (issue 11): the same task, rewards, schedule and checkpoint pick; contact by
+# the 2-D footprint check (agrees with PyBullet on 10,000 poses except within 5 mm of touching) and the rollout
+# collected in the workers. Measured on the teacher's schedule (bench train_figures, quiet, two turns each): 3,416-3,788
+# env steps/s in all against 2,107-2,153 on PyBullet (collection 8,721-8,984 against 3,380-3,484). Not yet what
+# `make train` runs: its teachers, students and held-out figures are to be checked first.
+# teacher-inverse.yaml with the wall-following shaping term from the start (issue 10): task.wall_follow_reward 1.0
+# per step at full speed within a tent 0.2-0.6 m from the nearest wall, peaking at 0.4 m (against progress's 1.1).
+# As a second phase on teacher-inverse (curricula/teacher-inverse-wall.yaml, 1.2 M steps) the term changed nothing
+# in halls: that policy's entropy had fallen from 1.8 to -2.3, and it laps a hall 1 m off the walls, where the
+# tent pays nothing, so it never found the pay. One change; the same stages, budget and checkpoint pick.
+seed: 0
+observation: {kind: ranges, rays: 33, fov_deg: 87.0, max_range_m: 4.0, last_action: true, range_encoding: inverse_depth}
+network: {fc1: 256, fc2: 256}
+ppo:
+  rollout_steps: 8192
+  minibatch_size: 512
+  epochs: 10
+  policy_lr: 1.0e-4  # teacher-progress.yaml: 3e-4 clipped 25-30% of samples per update late in the run (approx KL 0.03)
+  value_lr: 1.0e-3
+  envs_per_worker: 16
+  threads: 2  # actor and critic on a thread each (ppo.py): the weights of one thread, 1.4x faster with both cores free
+task:
+  max_episode_steps: 1000
+  # teacher.yaml's policy learned to shuttle: 52-60% of validation episodes timed out driving back and forth
+  # along one corridor (the roaming reward does not care which way it goes). 50 per metre of shortest-path
+  # progress (1.1 per step at full speed, against at most 2.2 for motion) makes turning back cost; training
+  # episodes end at the goal (bootstrapped). The policy still never sees the goal. One value, not tuned.
+  progress_reward: 50.0
+  motion_reward: 0.0
+  wall_follow_reward: 1.0
+  wall_follow_m: 0.4
+stages:
+  - name: maze
+    world: maze
+    sim: fast
+    max_steps: 400000
+    target: {metric: collision_free_rate, threshold: 0.95, window: 100}
+  - name: generated
+    world: procedural:train
+    sim: fast
+    generator: {every_episodes: 4}
+    max_steps: 2500000
+    # kept: best_validation.pt, the best of 30 validation episodes every 20 updates (164k steps), not the best
+    # rolling return on training worlds (teacher-progress's best.pt and latest.pt differed by 5-17 points)
+    target: {metric: validation_success, threshold: 0.95, episodes: 30, every_updates: 20, time_limit_s: 180}
