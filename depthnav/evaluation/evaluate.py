@@ -237,7 +237,8 @@ def evaluate(spec: EnvSpec, controller: Controller, episodes: int, seed: int,
     hz = spec.task.control_hz
     return results, {"decision_ms_p50": float(np.median(ms)), "decision_ms_p99": float(np.percentile(ms, 99)),
                      "cpu_percent_at_control_rate": float(np.median(ms) * hz / 10.0), "wall_s": wall_s,
-                     "workers": 1 if workers <= 1 or on_step is not None else workers, "env_steps_per_s": sum(r.steps for r in results) / wall_s}
+                     "workers": 1 if workers <= 1 or on_step is not None else workers,
+                     "env_steps_per_s": sum(r.steps for r in results) / wall_s}
 
 
 _WORKER: dict[str, Any] = {}  # the env and controller of this (worker) process

@@ -127,12 +127,6 @@ class ActorCritic(nn.Module):
             return self.squash(self.actor_head(self.actor_trunk(x))[:, :2])[0].numpy()
         return self.squash(self.distribution(x).sample())[0].numpy()
 
-    def evaluate(self, obs: torch.Tensor, u: torch.Tensor, critic_obs: torch.Tensor
-                 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """(log N(u), Gaussian entropy, value) with gradients, for the PPO update."""
-        dist = self.distribution(obs)
-        return dist.log_prob(u).sum(-1), dist.entropy().sum(-1), self.value(critic_obs)
-
 
 class DeterministicActor(nn.Module):
     """The deployable part: preprocessed frame (N x 1 x 27 x 64) -> (v, w) from the Gaussian means."""

@@ -216,12 +216,12 @@ class Trainer:
         buf.next_values[-1] = values[steps * self.n_envs : (steps + 1) * self.n_envs]
         for (t, i, _, _), value in zip(ended, values[(steps + 1) * self.n_envs :]):
             buf.next_values[t, i] = value
-        done = iter(ended + [(steps, 0, None, None)])
-        following = next(done)
+        by_step: dict[int, list[dict]] = {}
+        for t, _, episode, _ in ended:
+            by_step.setdefault(t, []).append(episode)
         for t in range(steps):
-            while following[0] == t:
-                self.log_episode(stage, following[2])
-                following = next(done)
+            for episode in by_step.get(t, []):
+                self.log_episode(stage, episode)
             pr.step += self.n_envs
             pr.stage_steps += self.n_envs
         adv, ret = compute_gae(buf.rewards, buf.values, buf.next_values, buf.terminated, buf.truncated,
