@@ -26,6 +26,32 @@ def test_contact_verdicts_agree_except_within_5mm_of_touching(world, poses):
     assert 0.2 * poses < r["pybullet_contacts"] < 0.8 * poses, r  # the poses do probe both verdicts
 
 
+@pytest.mark.parametrize("world", ["corridor", "procedural:train"])
+def test_culling_obstacles_per_column_changes_no_pixel(world):
+    """Each column's rays are tested only against the obstacles its fan can reach: the same depth and mask, to the
+    bit, as testing every obstacle for every ray, from spawn poses and from poses anywhere (inside obstacles too)."""
+    from depthnav.sim.robot import Pose
+
+    env, rng = DepthNavEnv(world, sim="fast"), np.random.default_rng(4)
+    for episode in range(6):
+        env.reset(seed=episode)
+        spec = env.world.spec
+        for k in range(60):
+            x, y, yaw = env.world.sample_spawn(rng, 0.05) if k % 2 else (
+                rng.uniform(0, len(env.world.rows[0]) * spec.cell_m), rng.uniform(0, len(env.world.rows) * spec.cell_m),
+                rng.uniform(-np.pi, np.pi))
+            pose = Pose(float(x), float(y), float(yaw))
+            env.camera.cull = True
+            culled = env.camera.render(pose)
+            env.camera.cull = False
+            every = env.camera.render(pose)
+            assert np.array_equal(culled[0], every[0])
+            assert (culled[1] is None) == (every[1] is None)
+            assert culled[1] is None or np.array_equal(culled[1], every[1])
+    assert env.world.spec.obstacles  # the worlds have obstacles to cull
+    env.close()
+
+
 def test_fast_env_passes_the_checker_and_is_deterministic_by_seed():
     env = DepthNavEnv("procedural:validation", sim="fast", train=True)
     check_env(env, skip_render_check=True)

@@ -85,6 +85,7 @@ class FastCamera:
         tan_h = tan_v * self.width / self.height
         self.u = (2 * np.arange(self.width) / self.width - 1) * tan_h  # right
         self.v = (1 - 2 * (np.arange(self.height) + 1) / self.height) * tan_v  # up
+        self.cull = True  # test each column's rays only against the obstacles its fan of rays can reach (False: all)
 
     def render(self, pose: Pose) -> tuple[np.ndarray, np.ndarray | None]:
         """Clean planar depth (H x W float32, metres) and the special-surface mask (None without such surfaces)."""
@@ -99,15 +100,17 @@ class FastCamera:
         depth = np.empty((self.height, self.width), np.float32)
         mask = np.zeros((self.height, self.width), np.int32)
         _cast(eye, forward, right, up, self.u, self.v, self.wall, self.wall_special, self.world.spec.cell_m,
-              self.world.spec.wall_height_m, _obstacle_table(self.world), cfg.far_clip_m, depth, mask)
+              self.world.spec.wall_height_m, _obstacle_table(self.world), cfg.far_clip_m, depth, mask, self.cull)
         return depth, (mask if self.special.size else None)
 
 
 @numba.njit(cache=True, fastmath=False)
-def _cast(eye, forward, right, up, us, vs, wall, wall_special, cell, wall_h, obstacles, far, depth, mask):
+def _cast(eye, forward, right, up, us, vs, wall, wall_special, cell, wall_h, obstacles, far, depth, mask, cull):
     h_img, w_img = depth.shape
-    for i in range(h_img):
-        for j in range(w_img):
+    candidates = np.empty(obstacles.shape[0], np.int64)
+    for j in range(w_img):
+        n = _column_candidates(eye, forward, right, up, us[j], vs[0], vs[h_img - 1], obstacles, candidates, cull)
+        for i in range(h_img):
             # a ray with unit forward component: its parameter t is the planar depth itself
             dx = forward[0] + us[j] * right[0] + vs[i] * up[0]
             dy = forward[1] + us[j] * right[1] + vs[i] * up[1]
@@ -121,18 +124,46 @@ def _cast(eye, forward, right, up, us, vs, wall, wall_special, cell, wall_h, obs
             if t < best:
                 best, special = t, sp
             l2 = dx * dx + dy * dy
-            for k in range(obstacles.shape[0]):
+            length = math.sqrt(l2)
+            for m in range(n):
+                k = candidates[m]
                 # quick reject: the footprint's circle misses the ray's ground track, or lies beyond the best hit
                 ox, oy, radius = obstacles[k, 1] - eye[0], obstacles[k, 2] - eye[1], obstacles[k, 10]
                 along = ox * dx + oy * dy
                 across = ox * dy - oy * dx
-                if across * across > radius * radius * l2 or along - radius * math.sqrt(l2) > best * l2:
+                if across * across > radius * radius * l2 or along - radius * length > best * l2:
                     continue
                 t = _hit_obstacle(eye[0], eye[1], eye[2], dx, dy, dz, obstacles[k])
                 if t < best:
                     best, special = t, int(obstacles[k, 7])
             depth[i, j] = best
             mask[i, j] = special
+
+
+@numba.njit(cache=True)
+def _column_candidates(eye, forward, right, up, u, v_top, v_bottom, obstacles, out, cull):
+    """The obstacles (indices, in order, into out[:n]; returns n) that a ray of one image column can hit.
+
+    The column's rays' ground tracks are convex combinations of those of its top and bottom rows, so they lie in
+    the fan between the two: an obstacle whose footprint circle (grown by a rounding margin) lies outside that fan,
+    or behind both edges, is missed by every ray of the column. Why: testing every obstacle for every ray was half
+    of a generated world's render (9 obstacles, profiled); dropping only obstacles no ray hits keeps every pixel."""
+    n = 0
+    ax, ay = forward[0] + u * right[0] + v_top * up[0], forward[1] + u * right[1] + v_top * up[1]
+    bx, by = forward[0] + u * right[0] + v_bottom * up[0], forward[1] + u * right[1] + v_bottom * up[1]
+    la, lb = math.hypot(ax, ay), math.hypot(bx, by)
+    for k in range(obstacles.shape[0]):
+        ox, oy = obstacles[k, 1] - eye[0], obstacles[k, 2] - eye[1]
+        reach = obstacles[k, 10] * (1 + 1e-6) + 1e-6
+        if cull and la > 0 and lb > 0:
+            if ox * ax + oy * ay < -reach * la and ox * bx + oy * by < -reach * lb:
+                continue  # behind both edges of the fan
+            cross_a, cross_b = ox * ay - oy * ax, ox * by - oy * bx
+            if cross_a * cross_b > 0 and min(abs(cross_a) / la, abs(cross_b) / lb) > reach:
+                continue  # beside the fan: its nearest ray is an edge's, and that one misses
+        out[n] = k
+        n += 1
+    return n
 
 
 @numba.njit(cache=True)
