@@ -503,7 +503,8 @@ def _print_bench(r: dict) -> None:
                 world = key.removesuffix("_step_ms_by_part")
                 console.print(f"{world} step by part (ms): " + "; ".join(
                     f"{backend} " + ", ".join(f"{part} {ms:.3f}" for part, ms in p.items()) for backend, p in parts.items())
-                    + f"; ratio ceiling with the shared artefacts + pipeline: {s[world + '_ratio_ceiling_shared_code']:.1f}x")
+                    + f"; ratio ceiling with the shared artefacts + pipeline: {s[world + '_ratio_ceiling_shared_code']:.1f}x"
+                    + f", with render and contact free: {s[world + '_ratio_ceiling_render_and_contact_free']:.1f}x")
         console.print("generated world reset (new world): " + ", ".join(
             f"{k.removeprefix('procedural_').removesuffix('_reset_ms')} {v:.1f} ms" for k, v in s.items() if k.endswith("_ms")))
     for key in ("train", "train_fast"):

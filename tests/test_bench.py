@@ -45,6 +45,8 @@ def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
         parts = r["sim"][f"{world}_step_ms_by_part"]
         assert set(parts) == {"direct", "fast"} and all(p[k] > 0 for p in parts.values() for k in p if k != "other")
         assert r["sim"][f"{world}_ratio_ceiling_shared_code"] > 1
+        # the rest of the step (bookkeeping, resets) is shared as well, so this bound is the lower one
+        assert 1 < r["sim"][f"{world}_ratio_ceiling_render_and_contact_free"] <= r["sim"][f"{world}_ratio_ceiling_shared_code"]
     assert r["sim"]["procedural_depth_reset_ms"] > 0
     assert r["sim"]["procedural_ranges_steps_per_s"] > r["sim"]["procedural_depth_steps_per_s"] > 0  # no render
     t = r["train"]

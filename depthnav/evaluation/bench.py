@@ -205,6 +205,10 @@ def sim_figures(steps: int, native_steps: int, worlds: tuple[str, ...] = ("maze"
         # shared artefacts and pipeline, so the fast/PyBullet ratio cannot pass this with the shared code unchanged
         shared = parts["fast"]["artefacts"] + parts["fast"]["pipeline"]
         result[f"{name}_ratio_ceiling_shared_code"] = step_ms["direct"] / shared
+        # the same with the rest of the step counted as shared too (the env's bookkeeping and resets run on both):
+        # the bound were the fast backend's render and contact check free
+        own = parts["fast"]["render"] + parts["fast"]["contact"]
+        result[f"{name}_ratio_ceiling_render_and_contact_free"] = step_ms["direct"] / (step_ms["fast"] - own)
     result.update(procedural_figures(max(3, steps // 100)))
     return result
 
