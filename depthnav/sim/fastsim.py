@@ -111,10 +111,7 @@ def _cast(eye, forward, right, up, us, vs, wall, wall_special, cell, wall_h, obs
     for j in range(w_img):
         n = _column_candidates(eye, forward, right, up, us[j], vs[0], vs[h_img - 1], obstacles, candidates, cull)
         for i in range(h_img):
-            # a ray with unit forward component: its parameter t is the planar depth itself
-            dx = forward[0] + us[j] * right[0] + vs[i] * up[0]
-            dy = forward[1] + us[j] * right[1] + vs[i] * up[1]
-            dz = forward[2] + us[j] * right[2] + vs[i] * up[2]
+            dx, dy, dz = _ray(forward, right, up, us[j], vs[i])
             best, special = far, 0
             if dz < 0.0:
                 t = (FLOOR_TOP_M - eye[2]) / dz
@@ -140,6 +137,14 @@ def _cast(eye, forward, right, up, us, vs, wall, wall_special, cell, wall_h, obs
             mask[i, j] = special
 
 
+@numba.njit(cache=True, inline="always")
+def _ray(forward, right, up, u, v):
+    """The direction of the ray through image coordinates (u, v): unit forward component, so its parameter t is
+    the planar depth itself."""
+    return (forward[0] + u * right[0] + v * up[0], forward[1] + u * right[1] + v * up[1],
+            forward[2] + u * right[2] + v * up[2])
+
+
 @numba.njit(cache=True)
 def _column_candidates(eye, forward, right, up, u, v_top, v_bottom, obstacles, out, cull):
     """The obstacles (indices, in order, into out[:n]; returns n) that a ray of one image column can hit.
@@ -149,8 +154,8 @@ def _column_candidates(eye, forward, right, up, u, v_top, v_bottom, obstacles, o
     or behind both edges, is missed by every ray of the column. Why: testing every obstacle for every ray was half
     of a generated world's render (9 obstacles, profiled); dropping only obstacles no ray hits keeps every pixel."""
     n = 0
-    ax, ay = forward[0] + u * right[0] + v_top * up[0], forward[1] + u * right[1] + v_top * up[1]
-    bx, by = forward[0] + u * right[0] + v_bottom * up[0], forward[1] + u * right[1] + v_bottom * up[1]
+    ax, ay, _ = _ray(forward, right, up, u, v_top)
+    bx, by, _ = _ray(forward, right, up, u, v_bottom)
     la, lb = math.hypot(ax, ay), math.hypot(bx, by)
     for k in range(obstacles.shape[0]):
         ox, oy = obstacles[k, 1] - eye[0], obstacles[k, 2] - eye[1]
