@@ -1,8 +1,7 @@
-# A tuned curriculum for a laptop CPU: the paper's PPO (Table 1) except for the learning rates
-# (policy 3e-4 instead of 1e-5, value 1e-3 instead of 3e-3) and 1,000-step training episodes
-# (100 s of driving instead of 1,500 s, so that episodes end often enough to judge a stage).
-# Same worlds, same order, each stage from the previous one's weights. Settings were chosen on
-# maze and corridor only; the unseen world is never used here.
+# The paper's method with two changes for a laptop CPU: learning rates 3e-4 / 1e-3 (not 1e-5 / 3e-3) and
+# 1,000-step training episodes. `depthnav train curricula/fast.yaml`, then fast-corridor.yaml with --init:
+# checkpoints/paper.pt, ~80 min here. It drives (88% collision-free maze episodes) but does not navigate:
+# 0 of 200 unseen episodes (docs/results.md). Chosen on maze and corridor only.
 seed: 0
 ppo:
   rollout_steps: 4096

@@ -1,7 +1,7 @@
-# The paper's run: Table 1's PPO values, world 1 (maze) then world 2 (corridor with obstacles),
-# each stage starting from the previous one's weights. The paper converged in about 1,100 and
-# 1,000 episodes; a stage stops at its target (95% of the last 100 episodes collision-free) or
-# at its budget, whichever comes first. Episodes run up to 15,000 steps (Table 1's maximum).
+# The paper's own run (pure PPO from depth): Table 1's values, world 1 (maze) then world 2 (corridor with
+# obstacles), each stage from the previous one's weights, a stage ending at its target (95% of the last 100
+# episodes collision-free) or its budget; episodes up to 15,000 steps. `make train-paper`. Hours here: the
+# paper's policy learning rate (1e-5) barely moves in the maze in 37k steps (docs/results.md, hyperparameters).
 seed: 0
 ppo:
   gamma: 0.99

@@ -1,8 +1,6 @@
-# curricula/student-wall-planes.yaml with past-motion dropout (ChauffeurNet, Bansal et al. 2018), teacher-wall:
-# with its previous command in view the student of teacher-wall timed out less than the shipped one (12.0% against
-# 16.0% of 200 fresh validation episodes) and collided twice as often (11.5% against 5.5%, bricks 15): it kept
-# doing what it did where a brick called for a turn. Here half the frames of every fit have the command planes
-# zeroed, so the turn must also be read from the frame. One change against the planes row; one value, not tuned.
+# The shipped student's recipe: DAgger of checkpoints/teacher-wall.pt into the paper's CNN (log grayscale, the
+# previous command as two input planes, past-motion dropout 0.5), 8 rounds of 40k frames on the fast backend,
+# ~25 min here. checkpoints/student.pt is its seed 1 (round 1) behind the safety stop and arc check.
 teacher: checkpoints/teacher-wall.pt
 worlds: [maze, corridor, procedural:train]
 rounds: 8

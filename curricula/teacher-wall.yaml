@@ -1,8 +1,7 @@
-# teacher-inverse.yaml with the wall-following shaping term from the start (issue 10): task.wall_follow_reward 1.0
-# per step at full speed within a tent 0.2-0.6 m from the nearest wall, peaking at 0.4 m (against progress's 1.1).
-# As a second phase on teacher-inverse (curricula/teacher-inverse-wall.yaml, 1.2 M steps) the term changed nothing
-# in halls: that policy's entropy had fallen from 1.8 to -2.3, and it laps a hall 1 m off the walls, where the
-# tent pays nothing, so it never found the pay. One change; the same stages, budget and checkpoint pick.
+# make train's teacher: PPO on 33 privileged inverse-depth ranges over the camera's field plus the last action
+# (MLP 256-256), the paper's reward plus shortest-path progress and a wall-following term; maze, then generated
+# training worlds. 22-30 min here; kept: best_validation.pt (30 validation episodes every 20 updates).
+# checkpoints/teacher-wall.pt (seed 0): 81.0% of 200 validation episodes (docs/results.md).
 seed: 0
 observation: {kind: ranges, rays: 33, fov_deg: 87.0, max_range_m: 4.0, last_action: true, range_encoding: inverse_depth}
 network: {fc1: 256, fc2: 256}

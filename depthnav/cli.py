@@ -154,7 +154,8 @@ def distill(
     round on validation."""
     from dataclasses import replace
 
-    from .rl.distill import distill as run, load_distill_config
+    from .config.distill import load_distill_config
+    from .rl.distill import distill as run
 
     config = load_distill_config(config_path, list(set_ or []), seed)
     if teacher is not None:
@@ -203,7 +204,7 @@ def eval_(
         return _replay(replay, export_dir, json_path)
     from .evaluation import evaluate as ev
     from .rl.checkpoint import load_policy
-    from .sim.worldgen import check_world
+    from .config.world_names import check_world
 
     if policy not in ("learned", "reactive", "map", "expert"):
         raise typer.BadParameter(f"expected learned, reactive, map or expert, got '{policy}'", param_hint="--policy")
@@ -354,7 +355,8 @@ def sweep(
     report_only: Annotated[bool, typer.Option("--report-only", help="aggregate the finished trials, run none")] = False,
 ) -> None:
     """Seed x setting grid on Ray: each trial a resumable train run plus its eval; unfinished trials rerun."""
-    from .evaluation.sweep import load_sweep, sweep as run
+    from .config.sweep import load_sweep
+    from .evaluation.sweep import sweep as run
 
     config = load_sweep(sweep_file)
     out = out or Path("sweeps") / sweep_file.stem
@@ -385,7 +387,7 @@ def world_show(
 ) -> None:
     """Draw worlds from above (walls, obstacles, spawn cells blue, goal green, dark and reflective walls)."""
     from .evaluation.plots import worlds_png
-    from .sim.worldgen import check_world
+    from .config.world_names import check_world
 
     for name in names:
         check_world(name)
@@ -409,7 +411,7 @@ def ssim_check(
 
     from .evaluation.ssim import ssim_check as run, stages_png
 
-    from .sim.worldgen import check_world
+    from .config.world_names import check_world
 
     _check_sim(sim)
     check_world(world)
@@ -523,20 +525,18 @@ def _print_bench(r: dict) -> None:
 def export(
     checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default as for eval)")] = None,
     out: Annotated[Path, typer.Option(help="export folder")] = Path("export"),
-    format_: Annotated[str, typer.Option("--format", help="onnx | torchscript")] = "onnx",
     int8: Annotated[bool, typer.Option(help="also write a dynamic-int8 quantized ONNX model")] = True,
     force: Annotated[bool, typer.Option(help="replace an existing export in --out")] = False,
 ) -> None:
     """Export the deterministic actor with a deployment contract, and check parity against torch."""
     from .evaluation.evaluate import default_checkpoint
-    from .rl.export import ParityError, export as run
+    from .errors import ParityError
+    from .rl.export import export as run
 
-    if format_ not in ("onnx", "torchscript"):
-        raise typer.BadParameter(f"expected onnx or torchscript, got '{format_}'", param_hint="--format")
     source = checkpoint or default_checkpoint()
     try:
         with console.status(f"exporting {source}: recording frames, ONNX, parity check ..."):
-            contract = run(source, out, format_, force, int8)
+            contract = run(source, out, force, int8)
     except ParityError as exc:
         err.print(f"export failed parity: {exc}", highlight=False)
         raise typer.Exit(1) from None

@@ -25,5 +25,9 @@ class WorkerFailed(Exception):
     """An env in a worker process raised: the run stops, keeps its last checkpoint (exit code 1)."""
 
 
+class ParityError(Exception):
+    """The exported model does not reproduce the torch policy (exit code 1)."""
+
+
 class TrainingDiverged(Exception):
     """A NaN/inf loss: the run stops and keeps its last good checkpoint (exit code 1)."""

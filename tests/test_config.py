@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import pytest
@@ -86,14 +87,14 @@ def test_config_round_trips_through_to_dict(tmp_path):
 REPO = Path(__file__).resolve().parent.parent
 
 
-@pytest.mark.parametrize("path", sorted((REPO / "curricula").glob("*.yaml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted((REPO / "curricula").rglob("*.yaml")), ids=lambda p: p.stem)
 def test_every_shipped_curriculum_and_distillation_file_loads(path):
-    """A file in curricula/ is a training curriculum or (with a teacher key) a distillation file; both strict."""
-    import yaml
+    """A file in curricula/ (or curricula/experiments/) is a training curriculum or (with a teacher key, its own or
+    its base's) a distillation file; both strict, `extends:` chains resolved."""
+    from depthnav.config.distill import load_distill_config
+    from depthnav.config.strictyaml import load_mapping
 
-    from depthnav.rl.distill import load_distill_config
-
-    if "teacher" in yaml.safe_load(path.read_text()):
+    if "teacher" in load_mapping(path):
         load_distill_config(path)
     else:
         load_run_config(path)
@@ -101,6 +102,41 @@ def test_every_shipped_curriculum_and_distillation_file_loads(path):
 
 @pytest.mark.parametrize("path", sorted((REPO / "sweeps").glob("*.yaml")), ids=lambda p: p.name)
 def test_every_shipped_sweep_file_loads(path):
-    from depthnav.evaluation.sweep import load_sweep
+    from depthnav.config.sweep import load_sweep
 
     load_sweep(path)
+
+
+def test_extends_merges_mappings_and_replaces_lists(tmp_path):
+    """A variant is its diff: `extends:` takes the base file's keys, merges nested mappings key by key and replaces
+    anything else (lists included), relative to the variant's own folder; chains resolve."""
+    from depthnav.config.strictyaml import load_mapping
+
+    (tmp_path / "base.yaml").write_text(GOOD + "ppo: {epochs: 3}\n")
+    (tmp_path / "v").mkdir()
+    (tmp_path / "v" / "mid.yaml").write_text("extends: ../base.yaml\nppo: {clip: 0.1}\n")
+    (tmp_path / "v" / "top.yaml").write_text("extends: mid.yaml\nstages: [{name: only, world: maze, max_steps: 5}]\n")
+    base = load_run_config(tmp_path / "base.yaml")
+    top = load_run_config(tmp_path / "v" / "top.yaml")
+    assert top.ppo.clip == 0.1 and top.ppo.epochs == base.ppo.epochs  # merged, the rest kept
+    assert [s.name for s in top.stages] == ["only"]  # a list replaces the base's whole
+    assert "extends" not in load_mapping(tmp_path / "v" / "top.yaml")
+
+
+@pytest.mark.parametrize("text, message", [
+    ("extends: nowhere.yaml\n", "nowhere.yaml: no such file"),
+    ("extends: [a, b]\n", "extends: expected the path of the base file"),
+    ("extends: self.yaml\n", "extends itself (a cycle)"),
+])
+def test_bad_extends_is_one_clear_error(tmp_path, text, message):
+    path = tmp_path / "self.yaml"
+    path.write_text(text)
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        load_run_config(path)
+
+
+def test_an_extends_cycle_of_two_files_is_refused(tmp_path):
+    (tmp_path / "a.yaml").write_text("extends: b.yaml\n")
+    (tmp_path / "b.yaml").write_text("extends: a.yaml\n")
+    with pytest.raises(ConfigError, match="a cycle"):
+        load_run_config(tmp_path / "a.yaml")

@@ -16,7 +16,8 @@ from depthnav.rl.checkpoint import load_policy
 from depthnav.cli import app
 from depthnav.config.strictyaml import Invalid
 from depthnav.config.schema import NetworkConfig, ObservationConfig, RunConfig, StageConfig
-from depthnav.rl.distill import DistillConfig, _fit, distill, keyframe_weights, load_distill_config, normalized
+from depthnav.config.distill import DistillConfig, load_distill_config
+from depthnav.rl.distill import _fit, distill, keyframe_weights, normalized
 from depthnav.rl.policy import ActorCritic
 
 runner = CliRunner()

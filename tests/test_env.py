@@ -27,6 +27,23 @@ def test_every_world_passes_check_env_without_warnings(env_id):
     env.close()
 
 
+def test_rgb_array_render_draws_the_map_and_the_robot():
+    env = gym.make("depthnav/Maze-v0", render_mode="rgb_array").unwrapped
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env)  # the render check too
+    env.reset(seed=3)
+    image = env.render()
+    occ = env.world.occupancy
+    assert image.dtype == np.uint8 and image.shape == (*occ.shape, 3)
+    pose = env.robot.pose
+    row, col = int(occ.shape[0] - 1 - pose.y / 0.05), int(pose.x / 0.05)
+    assert tuple(image[row, col]) in {(220, 40, 40), (40, 40, 220)}  # the robot is where its pose says
+    assert (image == 60).all(axis=2).mean() == pytest.approx((occ > 0).mean(), abs=0.02)  # walls are the map's
+    assert DepthNavEnv("maze").render() is None  # no render_mode: nothing drawn
+    env.close()
+
+
 def test_physical_action_space_for_the_projects_trainer():
     env = DepthNavEnv("maze")
     assert np.allclose(env.action_space.low, [0, -0.5]) and np.allclose(env.action_space.high, [0.22, 0.5])

@@ -127,7 +127,7 @@ RING = "\n".join(["#" * 14] + ["#" + "G" * 12 + "#"] * 2 + ["#" + "." * 12 + "#"
 def test_the_expert_with_behind_m_goes_on_the_way_the_robot_faces(tmp_path, yaw, side):
     """A ring round an island, the goal across it, the robot below the island's middle: both ways are as
     long, and with behind_m the expert takes the one the robot faces, to the goal."""
-    from depthnav.evaluation.baselines import GoalFieldExpert
+    from depthnav.envs.baselines import GoalFieldExpert
     from depthnav.sim.robot import Pose
 
     world = str(write_world(tmp_path / "ring.yaml", RING, name="ring"))

@@ -170,3 +170,30 @@ def test_the_runtimes_grayscale_lookup_is_the_arithmetic_to_the_bit(encoding):
         assert table[raw].dtype == direct.dtype and np.array_equal(table[raw], direct)
     assert np.unique(table[frame]).size > 200  # the frame spans many gray levels, holes stay 0
     assert table[0] == 0
+
+
+@pytest.mark.parametrize("encoding", ["linear", "log"])
+def test_contract_states_the_grayscale_the_runtime_applies(tmp_path, encoding):
+    """A robot integrator reads contract.json: its formula, evaluated as written, is the runtime's grayscale."""
+    import math
+
+    from depthnav.config.schema import PreprocessConfig
+    from depthnav.rl.export import build_contract
+    from depthnav.runtime.preprocess import depth_to_gray
+
+    config = RunConfig(stages=(StageConfig(name="a", world="maze", max_steps=1),),
+                       preprocess=PreprocessConfig(encoding=encoding))
+    (tmp_path / "p.pt").write_bytes(b"x")
+    contract = build_contract(config, tmp_path / "p.pt", (1, 27, 64), "policy.onnx")
+    g = contract["grayscale"]
+    assert g["encoding"] == contract["preprocessing"]["encoding"] == encoding
+    depths = np.array([0.15, 0.2, 0.5, 1.0, 2.0, 4.0, 7.0])
+    if encoding == "log":
+        assert g["formula"].startswith("gray = 255 * ln(depth_m / near_m) / ln(gray_max_m / near_m)")
+        stated = [min(255.0, max(1.0, 255 * math.log(d / g["near_m"]) / math.log(g["gray_max_m"] / g["near_m"])))
+                  for d in depths]
+    else:
+        assert g["formula"].startswith("gray = 255 * depth_m / gray_max_m")
+        stated = [min(255.0, 255 * d / g["gray_max_m"]) for d in depths]
+    runtime = depth_to_gray(depths, g["gray_max_m"], encoding)
+    assert np.allclose(runtime, stated, atol=1e-3)

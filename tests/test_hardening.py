@@ -139,14 +139,14 @@ def test_a_worker_that_cannot_build_its_env_says_why(tmp_path):
 def test_the_wheel_packages_every_checkpoint_a_curriculum_names():
     import tomllib
 
-    from depthnav.config.strictyaml import load_yaml
+    from depthnav.config.strictyaml import load_mapping
 
     repo = Path(__file__).resolve().parent.parent
     packaged = tomllib.loads((repo / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
     names = set(packaged["depthnav._data.checkpoints"])
     wanted = {"student.pt", "paper.pt"}  # eval's and export's defaults
     for path in (repo / "curricula").glob("*.yaml"):
-        teacher = load_yaml(path).get("teacher", "")
+        teacher = load_mapping(path).get("teacher", "")
         if str(teacher).startswith("checkpoints/"):
             wanted.add(Path(teacher).name)
     assert wanted <= names, f"add to pyproject.toml's package-data: {sorted(wanted - names)}"

@@ -10,13 +10,14 @@ import pybullet as p
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from depthnav.evaluation.baselines import plan
+from depthnav.envs.baselines import plan
 from depthnav.config.schema import FAMILIES, GeneratorConfig
 from depthnav.envs.env import DepthNavEnv
 from depthnav.errors import ConfigError
 from depthnav.sim.robot import RADIUS_M
 from depthnav.config.strictyaml import build
-from depthnav.sim.worldgen import generate, split_of
+from depthnav.config.world_names import split_of
+from depthnav.sim.worldgen import generate
 from depthnav.sim.worlds import World
 
 
@@ -208,3 +209,14 @@ def test_state_restores_the_world_and_the_episode():
     assert all(np.array_equal(a, b) for a, b in zip(after, again))
     env.close()
     other.close()
+
+
+def test_world_show_with_a_negative_index_is_one_line_exit_2(tmp_path):
+    from typer.testing import CliRunner
+
+    from depthnav.cli import app
+
+    result = CliRunner().invoke(app, ["world", "show", "procedural:test", "--index", "-1", "--png", str(tmp_path / "w.png")])
+    assert result.exit_code == 2 and "Traceback" not in result.output
+    assert result.output.strip().splitlines() == ["error: procedural:test world index -1: indices start at 0"]
+    assert not (tmp_path / "w.png").exists()

@@ -56,7 +56,7 @@ def test_unknown_world_name():
 
 def test_every_unseen_episode_has_a_ground_truth_path():
     """The test world is fair: jittered obstacles never shut both ways round the loop."""
-    from depthnav.evaluation.baselines import plan
+    from depthnav.envs.baselines import plan
     from depthnav.envs.env import DepthNavEnv
     from depthnav.sim.robot import RADIUS_M
 

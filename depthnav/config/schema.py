@@ -11,7 +11,9 @@ from pathlib import Path
 from typing import Literal, Optional
 
 from ..errors import ConfigError
+from ..data import shipped
 from .strictyaml import check, load_with_overrides
+from .world_names import check_world
 
 FAMILIES = ("loop", "route", "rooms", "hall")  # procedural world layouts (worldgen.py)
 V_MAX = 0.22  # TurtleBot3 Burger limits (m/s, rad/s): the robot cannot go beyond these
@@ -411,18 +413,13 @@ class RunConfig:
 
 def load_run_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> RunConfig:
     """Load a curriculum file, apply --set KEY=VALUE overrides and check every world exists."""
-    from ..data import shipped
-    from ..sim.worldgen import split_of  # late imports: both import config
-    from ..sim.worlds import resolve_world
-
     path = shipped(path, "curricula")
     config = load_with_overrides(RunConfig, path, overrides or [])
     if seed is not None:
         config = replace(config, seed=seed)
     for i, stage in enumerate(config.stages):
         try:
-            if split_of(stage.world) is None:
-                resolve_world(stage.world)
+            check_world(stage.world)
         except ConfigError as exc:
             raise ConfigError(f"{path}: stages[{i}].world: {exc}") from None
     return config

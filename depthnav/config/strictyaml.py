@@ -213,13 +213,40 @@ def apply_overrides(data: dict, items: list[str], source: str, sections: tuple[s
         set_path(data, key, parse_scalar(value), source)
 
 
-def load_with_overrides(cls: type[T], path: Path, overrides: list[str]) -> T:
-    """A YAML file of dataclass cls (empty is all defaults), with --set KEY=VALUE overrides applied first."""
+EXTENDS = "extends"  # a config file's base: `extends: teacher-wall.yaml` (relative to the file), then its own keys
+
+
+def load_mapping(path: Path, _seen: tuple[Path, ...] = ()) -> dict:
+    """A config file's top-level mapping with its `extends:` chain resolved: the base file's mapping, then this
+    file's keys merged in (a mapping merges key by key, anything else, lists included, replaces). So a variant
+    recipe is its diff against the one it varies."""
     data = load_yaml(path)
     if data is None:
         data = {}
     if not isinstance(data, dict):
         raise ConfigError(f"{path}: expected a mapping at the top level")
+    if EXTENDS not in data:
+        return data
+    base = data.pop(EXTENDS)
+    if not isinstance(base, str) or not base:
+        raise ConfigError(f"{path}: {EXTENDS}: expected the path of the base file, got {base!r}")
+    base_path = (path.parent / base).resolve()
+    if base_path in _seen or base_path == path.resolve():
+        raise ConfigError(f"{path}: {EXTENDS}: {base} extends itself (a cycle)")
+    return _merge(load_mapping(base_path, (*_seen, path.resolve())), data)
+
+
+def _merge(base: dict, top: dict) -> dict:
+    merged = dict(base)
+    for key, value in top.items():
+        merged[key] = _merge(merged[key], value) if isinstance(value, dict) and isinstance(merged.get(key), dict) else value
+    return merged
+
+
+def load_with_overrides(cls: type[T], path: Path, overrides: list[str]) -> T:
+    """A YAML file of dataclass cls (empty is all defaults; `extends:` resolved), with --set KEY=VALUE overrides
+    applied first."""
+    data = load_mapping(path)
     apply_overrides(data, overrides, str(path))
     return build(cls, data, path)
 

@@ -33,18 +33,19 @@ from typing import Any
 
 import gymnasium as gym
 import numpy as np
-from ..sim.quiet_pybullet import p
 
-from ..sim.camera import DepthCamera, apply_artefacts, render_size
-from ..config.schema import CameraConfig, ObservationConfig, PreprocessConfig, TaskConfig
-from ..runtime.preprocess import Pipeline, PipelineParams
-from ..sim.fastsim import FastCamera, FastRobot, nearest_class
+from ..config.schema import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
+from ..config.world_names import split_of
 from ..runtime.history import History, scaled_command, with_action_planes
+from ..runtime.preprocess import Pipeline, PipelineParams
 from ..runtime.safety import floor_depth
+from ..sim.camera import DepthCamera, apply_artefacts, render_size
+from ..sim.fastsim import FastCamera, FastRobot, nearest_class
+from ..sim.quiet_pybullet import p
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
+from ..sim.worldgen import generate
 from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
-from ..sim.worldgen import GeneratorConfig, generate, split_of
 
 SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
@@ -68,12 +69,16 @@ def pipeline_params(camera: CameraConfig, preprocess: PreprocessConfig) -> Pipel
 class DepthNavEnv(gym.Env):
     """Depth-only roaming in one world. Each instance owns a PyBullet DIRECT client (none on the fast backend)."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
     def __init__(self, world: str = "maze", camera: CameraConfig | None = None,
                  preprocess: PreprocessConfig | None = None, task: TaskConfig | None = None, train: bool = False,
                  observation: ObservationConfig | None = None, generator: GeneratorConfig | None = None,
-                 normalized_actions: bool = False, privileged: bool = False, sim: str = "pybullet"):
+                 normalized_actions: bool = False, privileged: bool = False, sim: str = "pybullet",
+                 render_mode: str | None = None):
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}")
+        self.render_mode = render_mode
         self.camera_config = camera or CameraConfig()
         self.observation = observation or ObservationConfig()
         self.preprocess_config = preprocess or PreprocessConfig()
@@ -411,6 +416,25 @@ class DepthNavEnv(gym.Env):
         if self.privileged and state.get("privileged_history"):
             self.privileged_history.set_state(state["privileged_history"])
             self._privileged = self.privileged_history.stacked()
+
+    def render(self) -> np.ndarray | None:
+        """render_mode rgb_array: the world from above (north up, 5 cm a pixel): floor light, walls and obstacles
+        dark, goal cells green, the robot a red disc with its heading drawn blue."""
+        if self.render_mode != "rgb_array":
+            return None
+        import cv2
+
+        occ = self.world.occupancy[::-1]  # map rows run south to north; an image's run north to south
+        image = np.where(occ[..., None] > 0, np.uint8(60), np.uint8(225)).repeat(3, axis=2)
+        goal = cv2.resize(self.world.goal_cells[::-1].astype(np.uint8), (occ.shape[1], occ.shape[0]),
+                          interpolation=cv2.INTER_NEAREST).astype(bool)
+        image[goal & (occ == 0)] = (150, 220, 150)
+        pose = self.robot.pose
+        centre = (int(pose.x / MAP_RES_M), int(occ.shape[0] - 1 - pose.y / MAP_RES_M))
+        tip = (int(centre[0] + 0.25 / MAP_RES_M * math.cos(pose.yaw)), int(centre[1] - 0.25 / MAP_RES_M * math.sin(pose.yaw)))
+        cv2.circle(image, centre, max(1, round(RADIUS_M / MAP_RES_M)), (220, 40, 40), -1)
+        cv2.line(image, centre, tip, (40, 40, 220), 2)
+        return image
 
     def close(self) -> None:
         if self.client is not None and p.isConnected(self.client):

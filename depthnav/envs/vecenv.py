@@ -17,7 +17,7 @@ from __future__ import annotations
 import multiprocessing as mp
 import signal
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -34,6 +34,20 @@ class EpisodeTracker:
     terms: dict[str, float] = field(default_factory=dict)
 
 
+class StepResult(NamedTuple):
+    """One env's step as a worker reports it. After an episode's last step, `obs` is already the next episode's
+    first observation: `episode` holds the finished one's summary and `final_obs` its last observation (for the
+    truncation bootstrap). `critic` (privileged specs) is the teacher's observation now and at the episode's end."""
+
+    obs: np.ndarray
+    reward: float
+    terminated: bool
+    truncated: bool
+    episode: dict | None
+    final_obs: np.ndarray | None
+    critic: tuple[np.ndarray, np.ndarray | None] | None
+
+
 class _Slot:
     """One env in a worker, with its episode in progress."""
 
@@ -46,7 +60,7 @@ class _Slot:
         self.tracker = EpisodeTracker()
         return self.env.reset(seed=seed)[0]
 
-    def step(self, action: np.ndarray) -> tuple:
+    def step(self, action: np.ndarray) -> StepResult:
         obs, reward, terminated, truncated, info = self.env.step(action)
         tr = self.tracker
         tr.ret += reward
@@ -62,7 +76,7 @@ class _Slot:
             final_critic = self.critic_obs()
             obs = self.reset(None)
         critic = (self.critic_obs(), final_critic) if self.privileged else None
-        return obs, reward, terminated, truncated, episode, final_obs, critic
+        return StepResult(obs, reward, terminated, truncated, episode, final_obs, critic)
 
     def critic_obs(self) -> np.ndarray | None:
         return self.env.privileged_obs() if self.privileged else None
@@ -165,12 +179,10 @@ def _rollout(slots: list[_Slot], policy: dict[str, Any], obs: np.ndarray, noise:
     left to the trainer, which computes them in large batches while the workers wait."""
     import torch
 
-    from ..rl.policy import ActorCritic
-
     torch.set_num_threads(1)
     build = (policy["network"], policy["shape"], policy["v_max"], policy["w_max"])
-    if _POLICY.get("build") != build:
-        _POLICY.update(build=build, net=ActorCritic(*build).to(memory_format=torch.channels_last))
+    if _POLICY.get("build") != build:  # the trainer's network class comes with the message: envs import no rl code
+        _POLICY.update(build=build, net=policy["factory"](*build).to(memory_format=torch.channels_last))
     net = _POLICY["net"]
     net.load_state_dict(policy["state_dict"])
     steps, k = noise.shape[:2]
@@ -186,12 +198,12 @@ def _rollout(slots: list[_Slot], policy: dict[str, Any], obs: np.ndarray, noise:
             out["obs"][t], out["u"][t] = obs, u.numpy()
             out["log_prob"][t] = dist.log_prob(u).sum(-1).numpy()
             results = _each(slots, lambda slot, a: slot.step(a), list(net.squash(u).numpy()))
-            obs = np.stack([r[0] for r in results])
-            for i, (_, reward, terminated, truncated, episode, final_obs, _) in enumerate(results):
-                out["rewards"][t, i], out["terminated"][t, i], out["truncated"][t, i] = reward, terminated, truncated
-                if episode is not None:
-                    out["episodes"].append((t, i, episode))
-                    finals.append(final_obs)
+            obs = np.stack([r.obs for r in results])
+            for i, r in enumerate(results):
+                out["rewards"][t, i], out["terminated"][t, i], out["truncated"][t, i] = r.reward, r.terminated, r.truncated
+                if r.episode is not None:
+                    out["episodes"].append((t, i, r.episode))
+                    finals.append(r.final_obs)
     out["final_obs"], out["last_obs"] = finals, obs
     return out
 
@@ -250,7 +262,7 @@ class VecEnv:
     def reset(self, seeds: list[int]) -> np.ndarray:
         return np.stack(self._call("reset", seeds))
 
-    def step(self, actions: np.ndarray) -> list[tuple]:
+    def step(self, actions: np.ndarray) -> list[StepResult]:
         return self._call("step", list(actions))
 
     def rollout(self, policy: dict[str, Any], obs: np.ndarray, noise: np.ndarray) -> list[dict[str, Any]]:

@@ -17,8 +17,8 @@ from ..config.schema import RunConfig
 from ..errors import ConfigError
 from ..rl import checkpoint as ckpt
 from ..rl.checkpoint import atomic_write, load_policy
-from ..sim.worldgen import check_world, split_of
-from .evaluate import LearnedController, eval_spec, evaluate, results_json, safety_stop, summarize
+from ..config.world_names import check_world, split_of
+from .evaluate import controller_for, eval_spec, evaluate, results_json, summarize
 
 HELD_OUT = ("unseen", "procedural:test")
 
@@ -54,7 +54,7 @@ def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: in
         if progress:
             progress(path)
         spec = eval_spec(config, world, time_limit_s, sim)
-        results, timing = evaluate(spec, LearnedController(policy, safety=safety_stop(config)), episodes, seed,
+        results, timing = evaluate(spec, controller_for(policy, config), episodes, seed,
                                    workers=workers)
         report = summarize(results, {"checkpoint": str(path), "world": world, "seed": seed, "sim": sim,
                                      "overrides": list(overrides), **timing})

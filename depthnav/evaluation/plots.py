@@ -1,8 +1,8 @@
-"""PNG figures: learning curves (the paper's Figures 6 and 7). Matplotlib runs headless (Agg)."""
+"""PNG figures of worlds and evaluation episodes: maps from above, trajectories. Matplotlib runs headless (Agg).
+A run's own curves (learning curve, DAgger rounds) are rl/curves.py."""
 
 from __future__ import annotations
 
-import csv
 from pathlib import Path
 
 import matplotlib
@@ -10,41 +10,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-
-def moving_average(values: np.ndarray, window: int) -> np.ndarray:
-    """Trailing mean over up to `window` values (same length as the input)."""
-    if len(values) == 0:
-        return values
-    cumsum = np.cumsum(np.insert(values.astype(np.float64), 0, 0.0))
-    idx = np.arange(1, len(values) + 1)
-    lo = np.maximum(0, idx - window)
-    return (cumsum[idx] - cumsum[lo]) / (idx - lo)
-
-
-def episode_returns(metrics_csv: Path, stage: str) -> np.ndarray:
-    with open(metrics_csv, newline="") as f:
-        rows = [r for r in csv.DictReader(f) if r["kind"] == "episode" and r["stage"] == stage]
-    return np.array([float(r["return"]) for r in rows])
-
-
-def learning_curve(metrics_csv: Path, stage: str, world: str, out: Path, window: int = 50) -> None:
-    """Return per episode and its smoothed trend for one stage."""
-    returns = episode_returns(metrics_csv, stage)
-    fig, ax = plt.subplots(figsize=(7, 4), dpi=100)
-    episodes = np.arange(1, len(returns) + 1)
-    ax.plot(episodes, returns, color="tab:blue", alpha=0.3, lw=0.8, label="return per episode")
-    ax.plot(episodes, moving_average(returns, window), color="tab:blue", lw=2, label=f"mean of last {window}")
-    ax.set_xlabel("episode")
-    ax.set_ylabel("return")
-    ax.set_title(f"stage '{stage}' (world {world}): {len(returns)} episodes")
-    ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
-    fig.tight_layout()
-    tmp = out.with_name(f".{out.stem}.tmp.png")
-    fig.savefig(tmp)
-    plt.close(fig)
-    tmp.replace(out)
 
 
 OUTCOME_COLOURS = {"success": "tab:green", "collision": "tab:red", "timeout": "tab:orange"}
@@ -72,7 +37,8 @@ def trajectories_png(world_name: str, results, out: Path, title: str, grid: int 
     """Trajectories over the map; for a procedural split, the first `grid` episodes, each on its own world."""
     from ..sim.quiet_pybullet import p as pb
 
-    from ..sim.worldgen import generate, split_of
+    from ..config.world_names import split_of
+    from ..sim.worldgen import generate
     from ..sim.worlds import World, load_world_spec
     from ..config.schema import GeneratorConfig
 
@@ -107,7 +73,8 @@ def worlds_png(names: list[str], out: Path, indices: list[int] | None = None) ->
     from ..sim.quiet_pybullet import p as pb
 
     from ..config.schema import GeneratorConfig
-    from ..sim.worldgen import generate, split_of
+    from ..config.world_names import split_of
+    from ..sim.worldgen import generate
     from ..sim.worlds import World, load_world_spec
 
     specs = []
@@ -153,25 +120,6 @@ def trajectories(world, results, out: Path, title: str) -> None:
     handles = [plt.Line2D([], [], color=c, label=k) for k, c in OUTCOME_COLOURS.items()]
     ax.legend(handles=handles, loc="upper right", fontsize=8)
     ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(out)
-    plt.close(fig)
-
-
-def distill_curve(rows: list[dict], out: Path) -> None:
-    """DAgger rounds: imitation loss and validation success / collision rates."""
-    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 3.6), dpi=110)
-    r = [row["round"] for row in rows]
-    a.plot(r, [row["loss"] for row in rows], "o-")
-    a.set_xlabel("DAgger round")
-    a.set_ylabel("imitation loss (last epoch)")
-    a.set_yscale("log")
-    b.plot(r, [row["val_success"] for row in rows], "o-", color="tab:green", label="success")
-    b.plot(r, [row["val_collision"] for row in rows], "o-", color="tab:red", label="collision")
-    b.set_xlabel("DAgger round")
-    b.set_ylabel(f"validation rate ({rows[0].get('val_episodes', '')} episodes)")
-    b.set_ylim(0, 1)
-    b.legend()
     fig.tight_layout()
     fig.savefig(out)
     plt.close(fig)

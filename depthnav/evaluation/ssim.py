@@ -27,7 +27,7 @@ from ..config.schema import ArtefactConfig, CameraConfig, PreprocessConfig
 from ..envs.env import DepthNavEnv, pipeline_params
 from ..sim.quiet_pybullet import p
 from ..sim.robot import Pose
-from ..sim.worldgen import split_of
+from ..config.world_names import split_of
 
 POSES_PER_WORLD = 50  # generated splits: a new world every 50 poses
 from ..runtime.preprocess import Pipeline, depth_to_gray, resize

@@ -22,64 +22,15 @@ import math
 import os
 import time
 import traceback
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Literal, Optional
+from typing import Callable
 
 import numpy as np
 
-from ..config.strictyaml import build, check, load_yaml
-from ..errors import ConfigError
-
-
-@dataclass(frozen=True)
-class RowConfig:
-    name: str
-    set: tuple[str, ...] = ()  # --set overrides of the base curriculum
-
-    def __post_init__(self) -> None:
-        check(bool(self.name) and all(ch.isalnum() or ch in "-_." for ch in self.name), "name",
-              f"must be a folder-safe name (letters, digits, - _ .), got '{self.name}'")
-        for item in self.set:
-            check("=" in item, "set", f"each override is KEY.PATH=VALUE, got '{item}'")
-
-
-@dataclass(frozen=True)
-class SweepEvalConfig:
-    worlds: tuple[str, ...] = ("unseen",)
-    episodes: int = 50
-    time_limit_s: float = 180.0
-    checkpoint: str = "best"  # best | latest | best_validation: which of the run's checkpoints is evaluated
-
-    def __post_init__(self) -> None:
-        check(len(self.worlds) >= 1, "worlds", "needs at least one world")
-        check(self.episodes >= 1, "episodes", f"must be >= 1, got {self.episodes}")
-        check(self.time_limit_s > 0, "time_limit_s", f"must be > 0, got {self.time_limit_s}")
-        check(self.checkpoint in ("best", "latest", "best_validation"), "checkpoint",
-              f"must be best, latest or best_validation, got '{self.checkpoint}'")
-
-
-@dataclass(frozen=True)
-class SweepConfig:
-    curriculum: str
-    rows: tuple[RowConfig, ...]
-    seeds: tuple[int, ...] = (0, 1, 2)
-    max_steps: Optional[int] = None  # per trial: one fixed budget for every row
-    eval: SweepEvalConfig = field(default_factory=SweepEvalConfig)
-    cpus_per_trial: float = 1.0  # Ray resources of one trial; its trainer gets max(1, int(cpus)) workers
-    # train: each trial is `depthnav train CURRICULUM`; distill: `depthnav distill FILE` (a DAgger student of the
-    # file's teacher; rows override the distillation file; its student.pt, the best round on validation, is evaluated)
-    kind: Literal["train", "distill"] = "train"
-
-    def __post_init__(self) -> None:
-        check(len(self.rows) >= 1, "rows", "needs at least one row")
-        names = [r.name for r in self.rows]
-        check(len(set(names)) == len(names), "rows", f"row names must be distinct, got {names}")
-        check(len(self.seeds) >= 1 and len(set(self.seeds)) == len(self.seeds), "seeds", "needs distinct seeds")
-        check(self.max_steps is None or self.max_steps >= 1, "max_steps", f"must be >= 1, got {self.max_steps}")
-        check(self.cpus_per_trial > 0, "cpus_per_trial", f"must be > 0, got {self.cpus_per_trial}")
-        check(self.kind == "train" or self.max_steps is None, "max_steps",
-              "is a train budget; a distill trial's budget is its file's rounds and frames_per_round")
+from ..config.distill import load_distill_config
+from ..config.schema import load_run_config
+from ..config.sweep import SweepConfig
 
 
 @dataclass(frozen=True)
@@ -91,36 +42,6 @@ class Trial:
     @property
     def key(self) -> str:
         return f"{self.row}/seed{self.seed}"
-
-
-def load_sweep(path: Path) -> SweepConfig:
-    """The sweep file, strictly: unknown keys, wrong types, bad overrides or worlds are one ConfigError."""
-    from ..sim.worldgen import check_world
-
-    config = build(SweepConfig, load_yaml(path), path)
-    base = Path(config.curriculum)
-    if not base.is_absolute() and not base.exists():
-        base = path.parent / base  # relative to the sweep file
-    config = SweepConfig(**{**config.__dict__, "curriculum": str(base.resolve())})  # Ray workers start elsewhere
-    for i, row in enumerate(config.rows):
-        try:
-            _load_trial_config(config, base, list(row.set), config.seeds[0])
-        except ConfigError as exc:
-            raise ConfigError(f"{path}: rows[{i}] ({row.name}): {exc}") from None
-    for i, world in enumerate(config.eval.worlds):
-        try:
-            check_world(world)
-        except ConfigError as exc:
-            raise ConfigError(f"{path}: eval.worlds[{i}]: {exc}") from None
-    return config
-
-
-def _load_trial_config(config: SweepConfig, base: Path, overrides: list[str], seed: int):
-    """A trial's RunConfig (kind train) or DistillConfig (kind distill)."""
-    from ..config.schema import load_run_config
-    from ..rl.distill import load_distill_config
-
-    return (load_distill_config if config.kind == "distill" else load_run_config)(base, overrides, seed)
 
 
 def trials(config: SweepConfig) -> list[Trial]:
@@ -157,7 +78,7 @@ def run_trial(config: SweepConfig, trial: Trial, out: str) -> dict:
 
 def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
     from ..rl.checkpoint import load_policy
-    from .evaluate import LearnedController, eval_spec, evaluate, safety_stop, summarize
+    from .evaluate import controller_for, eval_spec, evaluate, summarize
 
     run_dir = folder / "run"
     workers = max(1, int(config.cpus_per_trial))
@@ -166,7 +87,7 @@ def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
     evals = {}
     for world in config.eval.worlds:
         spec = eval_spec(run_config, world, config.eval.time_limit_s)
-        results, timing = evaluate(spec, LearnedController(policy, safety=safety_stop(run_config)), config.eval.episodes, _eval_seed(world), workers=workers)
+        results, timing = evaluate(spec, controller_for(policy, run_config), config.eval.episodes, _eval_seed(world), workers=workers)
         report = summarize(results, {"world": world, **timing})
         evals[world] = {k: report[k] for k in ("success_rate", "success_ci95", "collision_rate", "timeout_rate")}
     return {**record, "eval": evals}
@@ -174,7 +95,6 @@ def _train_and_eval(config: SweepConfig, trial: Trial, folder: Path) -> dict:
 
 def _train(config: SweepConfig, trial: Trial, run_dir: Path, workers: int) -> tuple[dict, Path]:
     """Train (or resume, or skip when trained) the trial's run; its record and the checkpoint to evaluate."""
-    from ..config.schema import load_run_config
     from ..rl import train as training
 
     summary_file = run_dir / "summary.json"
@@ -197,7 +117,7 @@ def _train(config: SweepConfig, trial: Trial, run_dir: Path, workers: int) -> tu
 def _distill(config: SweepConfig, trial: Trial, run_dir: Path, workers: int) -> tuple[dict, Path]:
     """Distil (or resume, or skip when done) the trial's student; its record and the student to evaluate
     (student.pt, the best round on validation; latest.pt with eval.checkpoint: latest)."""
-    from ..rl.distill import distill, load_distill_config, resume_distill
+    from ..rl.distill import distill, resume_distill
 
     summary_file = run_dir / "summary.json"
     resumed = not summary_file.exists() and (run_dir / "config.yaml").exists()

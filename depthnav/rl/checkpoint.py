@@ -13,6 +13,7 @@ import contextlib
 import hashlib
 import os
 import random
+import shutil
 import signal
 import threading
 from pathlib import Path
@@ -23,7 +24,7 @@ import torch
 
 from .. import __version__
 from ..config.schema import RunConfig
-from ..errors import CheckpointError, ConfigError
+from ..errors import CheckpointError, ConfigError, RunDirError
 from .policy import ActorCritic
 from ..config.strictyaml import build, to_dict
 
@@ -53,6 +54,16 @@ def set_rng_state(state: dict[str, Any]) -> None:
     torch.set_rng_state(state["torch"])
     n = state["numpy"]
     np.random.set_state((n["kind"], n["keys"].numpy().astype(np.uint32), n["pos"], n["has_gauss"], n["cached"]))
+
+
+def fresh_run_dir(run_dir: Path, force: bool, hint: str) -> None:
+    """Make an empty run (or export) directory: a non-empty one is refused unless `force`, then emptied. `hint`
+    says how else to go on (e.g. the resume command)."""
+    if run_dir.exists() and any(run_dir.iterdir()):
+        if not force:
+            raise RunDirError(f"{run_dir}: {hint}")
+        shutil.rmtree(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
 
 
 def save(path: Path, payload: dict[str, Any]) -> None:

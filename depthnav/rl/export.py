@@ -1,4 +1,4 @@
-"""Export the deterministic actor (ONNX opset 17, or TorchScript) with a deployment contract.
+"""Export the deterministic actor (ONNX opset 17) with a deployment contract.
 
 The folder holds: policy.onnx (input "obs" 1x1x27x64 preprocessed, output "action" (v, w) inside
 the velocity limits), optionally policy.int8.onnx (dynamic int8 weights), contract.json (shapes,
@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import shutil
 import warnings
 from dataclasses import replace
 from datetime import datetime, timezone
@@ -24,12 +23,12 @@ import torch
 from .. import __version__
 from ..sim.camera import contract_camera
 from ..sim.robot import LENGTH_M, WIDTH_M
-from .checkpoint import load_policy, sha256
+from .checkpoint import fresh_run_dir, load_policy, sha256
 from ..config.schema import RunConfig
 from ..runtime.deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
 from ..envs.env import pipeline_params
 from ..envs.spec import EnvSpec
-from ..errors import CheckpointError, RunDirError
+from ..errors import CheckpointError, ParityError, RunDirError
 from .policy import ActorCritic, DeterministicActor
 
 PARITY_TOLERANCE = 1e-5
@@ -40,12 +39,9 @@ def prepare_folder(out: Path, force: bool) -> None:
     if out.exists() and any(out.iterdir()):
         if (out / CONTRACT).exists():
             read_contract(out)  # a foreign contract raises here, even with --force
-        if not force:
-            raise RunDirError(f"{out}: folder is not empty (pass --force to replace the export in it)")
-        if not (out / CONTRACT).exists():
+        elif force:
             raise RunDirError(f"{out}: folder holds files but no depthnav export; refusing to overwrite them")
-        shutil.rmtree(out)
-    out.mkdir(parents=True, exist_ok=True)
+    fresh_run_dir(out, force, "folder is not empty (pass --force to replace the export in it)")
 
 
 def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int, seed: int) -> np.ndarray:
@@ -89,6 +85,15 @@ def parity(model: Path, actor: torch.nn.Module, observations: np.ndarray) -> flo
     return float(np.abs(expected - got).max())
 
 
+def grayscale_contract(params) -> dict[str, Any]:
+    """The grayscale the policy was trained on, as a robot integrator reads it (runtime/preprocess.depth_to_gray)."""
+    if params.encoding == "log":
+        return {"encoding": "log", "gray_max_m": params.gray_max_m, "near_m": params.near_m,
+                "formula": "gray = 255 * ln(depth_m / near_m) / ln(gray_max_m / near_m) (clipped to 1..255), 0 = no data"}
+    return {"encoding": "linear", "gray_max_m": params.gray_max_m,
+            "formula": "gray = 255 * depth_m / gray_max_m (clipped to 0..255), 0 = no data"}
+
+
 def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], model_file: str) -> dict[str, Any]:
     cam = config.camera
     params = pipeline_params(cam, config.preprocess)
@@ -100,8 +105,7 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
                   "deterministic": True},
         "preprocessing": {**dataclasses.asdict(replace(params, noise=False)),
                           "order": ["grayscale", "resize", "crop", "inpaint", "normalize"]},
-        "grayscale": {"formula": "gray = 255 * depth_m / gray_max_m (clipped to 0..255), 0 = no data",
-                      "gray_max_m": cam.gray_max_m},
+        "grayscale": grayscale_contract(params),
         "sensor": {"model": "Intel RealSense D455", "depth_units_m": 0.001, "format": "uint16 millimetres, 0 = no data",
                    "min_range_m": cam.min_range_m, "max_range_m": cam.max_range_m},
         "camera": contract_camera(cam),
@@ -119,7 +123,7 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
     return json.loads(json.dumps(contract))  # exactly what contract.json will hold (tuples become lists)
 
 
-def export(checkpoint: Path, out: Path, fmt: str = "onnx", force: bool = False, int8: bool = True,
+def export(checkpoint: Path, out: Path, force: bool = False, int8: bool = True,
            world: str = "corridor", frames: int = 32, seed: int = 0) -> dict[str, Any]:
     """Write the export folder; returns the contract. Parity above tolerance is a runtime failure."""
     policy, config, _ = load_policy(checkpoint)
@@ -131,13 +135,6 @@ def export(checkpoint: Path, out: Path, fmt: str = "onnx", force: bool = False, 
     shape = policy.input_shape
     raw = record_frames(config, policy, world, frames, seed)
     np.savez_compressed(out / "frames.npz", frames=raw)
-    if fmt == "torchscript":
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            torch.jit.trace(actor, torch.zeros(1, *shape)).save(str(out / "policy.ts"))
-        contract = build_contract(config, checkpoint, shape, "policy.ts")
-        (out / CONTRACT).write_text(json.dumps(contract, indent=2))
-        return contract
     export_onnx(actor, shape, out / "policy.onnx")
     contract = build_contract(config, checkpoint, shape, "policy.onnx")
     (out / CONTRACT).write_text(json.dumps(contract, indent=2))
@@ -159,6 +156,3 @@ def export(checkpoint: Path, out: Path, fmt: str = "onnx", force: bool = False, 
         raise ParityError(f"ONNX output differs from torch by {err:.2e} > {PARITY_TOLERANCE:.0e} on {len(raw)} frames")
     return contract
 
-
-class ParityError(Exception):
-    """The exported model does not reproduce the torch policy (exit code 1)."""

@@ -20,15 +20,16 @@ import numpy as np
 import torch
 import yaml
 
-from . import checkpoint as ckpt
 from ..config.schema import RunConfig, StageConfig
-from ..errors import CheckpointError, RunDirError
-from ..evaluation.plots import learning_curve
-from .policy import ActorCritic
-from .ppo import RolloutBuffer, UpdateStats, compute_gae, make_optimizer, ppo_update
 from ..config.strictyaml import to_dict
+from ..envs.episodes import controller_for, eval_spec, evaluate
 from ..envs.spec import EnvSpec
 from ..envs.vecenv import VecEnv
+from ..errors import CheckpointError, RunDirError
+from . import checkpoint as ckpt
+from .curves import learning_curve
+from .policy import ActorCritic
+from .ppo import RolloutBuffer, UpdateStats, compute_gae, make_optimizer, ppo_update
 
 METRIC_FIELDS = ["kind", "stage", "update", "step", "episode", "return", "length", "collision", "hit_class",
                  "distance_m", "policy_loss", "value_loss", "entropy", "approx_kl", "clip_fraction", "steps_per_s",
@@ -169,13 +170,13 @@ class Trainer:
             if self.critic_shape:
                 buf.critic_obs[t] = critic
             results = vec.step(action.numpy())
-            obs = np.stack([r[0] for r in results])
-            critic = np.stack([r[6][0] for r in results]) if self.critic_shape else obs
-            for i, (_, reward, terminated, truncated, episode, final_obs, critics) in enumerate(results):
-                buf.rewards[t, i], buf.terminated[t, i], buf.truncated[t, i] = reward, terminated, truncated
-                if episode is not None:
-                    final_values.append((t, i, critics[1] if self.critic_shape else final_obs))
-                    self.log_episode(stage, episode)
+            obs = np.stack([r.obs for r in results])
+            critic = np.stack([r.critic[0] for r in results]) if self.critic_shape else obs
+            for i, r in enumerate(results):
+                buf.rewards[t, i], buf.terminated[t, i], buf.truncated[t, i] = r.reward, r.terminated, r.truncated
+                if r.episode is not None:
+                    final_values.append((t, i, r.critic[1] if self.critic_shape else r.final_obs))
+                    self.log_episode(stage, r.episode)
             pr.step += self.n_envs
             pr.stage_steps += self.n_envs
         with torch.no_grad():
@@ -196,8 +197,8 @@ class Trainer:
         cfg, pr = self.config, self.progress
         steps = max(1, cfg.ppo.rollout_steps // self.n_envs)
         noise = torch.randn(steps, self.n_envs, 2).numpy()
-        policy = {"network": cfg.network, "shape": self.obs_shape, "v_max": cfg.task.v_max, "w_max": cfg.task.w_max,
-                  "state_dict": self.policy.state_dict()}
+        policy = {"factory": ActorCritic, "network": cfg.network, "shape": self.obs_shape, "v_max": cfg.task.v_max,
+                  "w_max": cfg.task.w_max, "state_dict": self.policy.state_dict()}
         parts = vec.rollout(policy, obs, noise)
         buf = RolloutBuffer(steps, self.n_envs, self.obs_shape)
         for name in ("obs", "u", "log_prob", "rewards", "terminated", "truncated"):
@@ -246,14 +247,12 @@ class Trainer:
         target, pr = stage.target, self.progress
         if target is None or target.metric != "validation_success" or pr.update % target.every_updates != 0:
             return
-        from ..evaluation.evaluate import LearnedController, eval_spec, evaluate, safety_stop
-
         torch.set_num_threads(1)
         self.policy.eval()
         spec = eval_spec(self.config, target.world, target.time_limit_s, stage.sim)
         # the rollout workers wait meanwhile, so the episodes go to as many processes (the same results as one;
         # a teacher's 30-episode check on 2 cores: 18.4 -> 13.2 s, process start included)
-        results, _ = evaluate(spec, LearnedController(self.policy, safety=safety_stop(self.config)), target.episodes,
+        results, _ = evaluate(spec, controller_for(self.policy, self.config), target.episodes,
                               seed=0, workers=min(self.workers, target.episodes))
         pr.validation = float(np.mean([r.outcome == "success" for r in results]))
         self.write_row({"kind": "validation", "stage": stage.name, "update": pr.update, "step": pr.step,
@@ -378,14 +377,8 @@ def start(config: RunConfig, run_dir: Path, max_steps: int | None, force: bool, 
     init_policy = None
     if init is not None:  # read it before touching the run directory: a bad file must not cost a run
         init_policy, _ = ckpt.policy_from(ckpt.load(init), init)
-    if run_dir.exists() and any(run_dir.iterdir()):
-        if not force:
-            raise RunDirError(f"{run_dir}: run directory exists; continue it with `depthnav resume {run_dir}` "
-                              "or pass --force to start over")
-        import shutil
-
-        shutil.rmtree(run_dir)
-    run_dir.mkdir(parents=True)
+    ckpt.fresh_run_dir(run_dir, force, f"run directory exists; continue it with `depthnav resume {run_dir}` "
+                                        "or pass --force to start over")
     config = resolved(config)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
     seed_everything(config.seed)

@@ -31,10 +31,10 @@ import cv2
 import numpy as np
 
 from ..config.schema import GeneratorConfig
+from ..config.world_names import SPLITS
+from ..errors import ConfigError
 from .worlds import MAP_RES_M, OBSTACLE_CLASSES, ObstacleSpec, WorldSpec, occupancy_grid, wall_map
 
-SPLITS = {"train": 0, "validation": 1, "test": 2}
-PREFIX = "procedural:"
 CELL_M = 0.2  # finer than the hand-written 0.25 m, so widths from 0.6 m come in 0.2 m steps
 BORDER_CELLS = 2  # 0.4 m of wall round the layout
 WALL_GAP_M = 0.25  # solvability: free floor shrunk this much from walls ...
@@ -42,29 +42,11 @@ OBSTACLE_GAP_M = 0.3  # ... and this much from obstacles (0.6 m passage beside e
 CLASS_WEIGHTS = (0.25, 0.2, 0.3, 0.25)  # person, cabinet, box, brick
 
 
-def split_of(world: str) -> str | None:
-    """'procedural:test' -> 'test'; None for a hand-written world."""
-    if not world.startswith(PREFIX):
-        return None
-    split = world[len(PREFIX):]
-    if split not in SPLITS:
-        from ..errors import ConfigError
-
-        raise ConfigError(f"no world named '{world}' (procedural splits: {', '.join(PREFIX + s for s in SPLITS)})")
-    return split
-
-
-def check_world(world: str) -> None:
-    """A clear ConfigError now for an unknown world name, file or split."""
-    from .worlds import resolve_world
-
-    if split_of(world) is None:
-        resolve_world(world)
-
-
 def world_rng(split: str, index: int, stream: int = 0) -> np.random.Generator:
     """World `index`'s random stream; a later generator feature draws from its own `stream`, so the
     worlds that do not use it stay the same."""
+    if int(index) < 0:
+        raise ConfigError(f"procedural:{split} world index {index}: indices start at 0")
     key = [SPLITS[split], int(index)] + ([stream] if stream else [])
     return np.random.default_rng(np.random.SeedSequence(key))
 

@@ -18,11 +18,10 @@ import cv2
 import numpy as np
 from .quiet_pybullet import p
 
-from ..data import data_dir
 from ..errors import ConfigError
 from ..config.strictyaml import build, check, load_yaml
+from ..config.world_names import resolve_world
 
-WORLDS_DIR = data_dir("worlds")
 OBSTACLE_CLASSES = ("person", "cabinet", "box", "brick")
 WALL = "wall"
 MAP_RES_M = 0.05  # resolution of the 2-D occupancy map (planner, spawn checks, plots)
@@ -94,20 +93,6 @@ class WorldSpec:
     def size_m(self) -> tuple[float, float]:
         rows = self.rows
         return len(rows[0]) * self.cell_m, len(rows) * self.cell_m
-
-
-def resolve_world(name_or_path: str | Path) -> Path:
-    """A world by name (worlds/NAME.yaml) or by path."""
-    path = Path(name_or_path)
-    if path.suffix in (".yaml", ".yml"):
-        if not path.is_file():
-            raise ConfigError(f"{path}: no such world file")
-        return path
-    candidate = WORLDS_DIR / f"{name_or_path}.yaml"
-    if not candidate.is_file():
-        known = ", ".join(sorted(q.stem for q in WORLDS_DIR.glob("*.yaml")))
-        raise ConfigError(f"no world named '{name_or_path}' (known: {known})")
-    return candidate
 
 
 def load_world_spec(name_or_path: str | Path) -> WorldSpec:

@@ -1,0 +1,44 @@
+"""World names as configs give them: a hand-written world (worlds/NAME.yaml, or a path to a .yaml) or a
+generated split (`procedural:train`, `procedural:validation`, `procedural:test`). Here, below the simulator,
+so a config file's worlds are checked when it is read."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from ..data import data_dir
+from ..errors import ConfigError
+
+WORLDS_DIR = data_dir("worlds")
+SPLITS = {"train": 0, "validation": 1, "test": 2}  # the generator's stream id of each split
+PREFIX = "procedural:"
+
+
+def split_of(world: str) -> str | None:
+    """'procedural:test' -> 'test'; None for a hand-written world."""
+    if not world.startswith(PREFIX):
+        return None
+    split = world[len(PREFIX):]
+    if split not in SPLITS:
+        raise ConfigError(f"no world named '{world}' (procedural splits: {', '.join(PREFIX + s for s in SPLITS)})")
+    return split
+
+
+def resolve_world(name_or_path: str | Path) -> Path:
+    """A world by name (worlds/NAME.yaml) or by path."""
+    path = Path(name_or_path)
+    if path.suffix in (".yaml", ".yml"):
+        if not path.is_file():
+            raise ConfigError(f"{path}: no such world file")
+        return path
+    candidate = WORLDS_DIR / f"{name_or_path}.yaml"
+    if not candidate.is_file():
+        known = ", ".join(sorted(q.stem for q in WORLDS_DIR.glob("*.yaml")))
+        raise ConfigError(f"no world named '{name_or_path}' (known: {known})")
+    return candidate
+
+
+def check_world(world: str) -> None:
+    """A clear ConfigError now for an unknown world name, file or split."""
+    if split_of(world) is None:
+        resolve_world(world)
