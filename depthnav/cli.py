@@ -1,13 +1,16 @@
 """The `depthnav` command line: parse, load config, call the library, print.
 
 This is the only place that turns errors into exit codes: 2 for bad input (one line, no traceback),
-1 for a runtime failure, 130 for Ctrl-C.
+1 for a runtime failure (a dead worker, a failed write, a diverged run), 130 for Ctrl-C and 143 for SIGTERM, which
+every command handles as it handles Ctrl-C (Slurm, Kubernetes, systemd and `timeout` send it before SIGKILL).
 """
 
 from __future__ import annotations
 
 import functools
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 from typing import Annotated, Callable, Optional
@@ -15,7 +18,8 @@ from typing import Annotated, Callable, Optional
 import typer
 from rich.console import Console
 
-from .errors import DepthnavError, TrainingDiverged, WorkerFailed
+from .errors import DepthnavError, Terminated, TrainingDiverged, WorkerFailed, WriteFailed
+from .files import write_json
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, pick, hard-worlds, sweep, ssim-check, bench, export.")
@@ -23,22 +27,36 @@ console = Console()
 err = Console(stderr=True, soft_wrap=True)  # one error, one line: never wrapped
 
 
+def _on_sigterm(signum, frame) -> None:
+    raise Terminated()
+
+
+def stopped(exc: KeyboardInterrupt) -> tuple[str, int]:
+    """What stopped the command and its exit code: Ctrl-C 130, SIGTERM 143."""
+    return ("terminated (SIGTERM)", 143) if isinstance(exc, Terminated) else ("interrupted", 130)
+
+
 def cli_errors(fn: Callable) -> Callable:
-    """Turn library errors into one line and an exit code."""
+    """Turn library errors into one line and an exit code; SIGTERM becomes what Ctrl-C is."""
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
+        if threading.current_thread() is threading.main_thread():
+            signal.signal(signal.SIGTERM, _on_sigterm)
+            # past a file-size limit a write fails with EFBIG (a WriteFailed naming the file) instead of killing us
+            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         try:
             return fn(*args, **kwargs)
         except DepthnavError as exc:
             err.print(f"error: {exc}", markup=False, highlight=False)
             raise typer.Exit(2) from None
-        except (TrainingDiverged, WorkerFailed) as exc:
-            err.print(f"training stopped: {exc}; the last good checkpoint is kept", markup=False, highlight=False)
+        except (TrainingDiverged, WorkerFailed, WriteFailed) as exc:
+            err.print(f"stopped: {exc}", markup=False, highlight=False)
             raise typer.Exit(1) from None
-        except KeyboardInterrupt:  # outside a training loop (which says more): nothing half-written to keep
-            err.print("interrupted", highlight=False)
-            raise typer.Exit(130) from None
+        except KeyboardInterrupt as exc:  # outside a training loop (which says more): nothing half-written to keep
+            what, code = stopped(exc)
+            err.print(what, highlight=False)
+            raise typer.Exit(code) from None
 
     return wrapper
 
@@ -85,10 +103,15 @@ def _run_training(run: Callable, run_dir: Path, config_total: int | None) -> Non
     try:
         with progress:
             run(report)
-    except KeyboardInterrupt:
-        err.print(f"interrupted: the run is checkpointed in {run_dir}/checkpoints/latest.pt; "
+    except KeyboardInterrupt as exc:
+        what, code = stopped(exc)
+        err.print(f"{what}: the run is checkpointed in {run_dir}/checkpoints/latest.pt; "
                   f"continue with: depthnav resume {run_dir}", highlight=False)
-        raise typer.Exit(130) from None
+        raise typer.Exit(code) from None
+    except (TrainingDiverged, WorkerFailed, WriteFailed) as exc:
+        err.print(f"training stopped: {exc}; the last checkpoint is kept in {run_dir}/checkpoints/latest.pt; "
+                  f"continue with: depthnav resume {run_dir}", markup=False, highlight=False)
+        raise typer.Exit(1) from None
     made = [name for name in ("metrics.csv", "summary.json", "checkpoints/") if (run_dir / name).exists()]
     made += ["learning curves"] if any(run_dir.glob("learning_curve_*.png")) else []
     console.print(f"run finished: {run_dir} ({', '.join(made)})")
@@ -143,7 +166,7 @@ def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by
 @app.command()
 @cli_errors
 def distill(
-    config_path: Annotated[Path, typer.Argument(help="distillation YAML (e.g. curricula/student.yaml)")],
+    config_path: Annotated[Path, typer.Argument(help="distillation YAML (e.g. curricula/student-early.yaml)")],
     run_dir: Annotated[Optional[Path], typer.Option("--run-dir", help="output directory (default runs/<file>-seed<N>)")] = None,
     force: Annotated[bool, typer.Option(help="start over in an existing run directory")] = False,
     teacher: Annotated[Optional[Path], typer.Option(help="teacher checkpoint, or 'expert' (overrides the file's)")] = None,
@@ -173,10 +196,15 @@ def _run_distill(run: Callable, run_dir: Path) -> None:
 
     try:
         summary = run(report)
-    except KeyboardInterrupt:
-        err.print(f"interrupted: the finished rounds are kept in {run_dir}; continue with: depthnav resume {run_dir}",
+    except KeyboardInterrupt as exc:
+        what, code = stopped(exc)
+        err.print(f"{what}: the finished rounds are kept in {run_dir}; continue with: depthnav resume {run_dir}",
                   highlight=False)
-        raise typer.Exit(130) from None
+        raise typer.Exit(code) from None
+    except (WorkerFailed, WriteFailed) as exc:
+        err.print(f"distillation stopped: {exc}; the finished rounds are kept in {run_dir}; continue with: "
+                  f"depthnav resume {run_dir}", markup=False, highlight=False)
+        raise typer.Exit(1) from None
     console.print(f"distilled: {run_dir}/student.pt (best validation success {summary['best_val_success']:.0%})")
 
 
@@ -242,9 +270,7 @@ def eval_(
                                     "overrides": list(set_ or []), **timing})
     _print_report(report)
     if json_path:
-        import json
-
-        json_path.write_text(json.dumps({**report, "per_episode": ev.results_json(results)}, indent=2))
+        write_json(json_path, {**report, "per_episode": ev.results_json(results)})
     if plot:
         from .evaluation.plots import trajectories_png
 
@@ -280,9 +306,7 @@ def pick(
                       f"{r['collision_rate']:.1%}, timeouts {r['timeout_rate']:.1%}", highlight=False)
     console.print(f"picked {result['picked']} -> {out}", highlight=False)
     if json_path:
-        import json
-
-        json_path.write_text(json.dumps(result, indent=2))
+        write_json(json_path, result)
 
 
 @app.command("hard-worlds")
@@ -340,10 +364,8 @@ def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path])
     console.print(f"v: mean {actions[:, 0].mean():.3f} m/s [{actions[:, 0].min():.3f}, {actions[:, 0].max():.3f}]; "
                   f"w: mean {actions[:, 1].mean():.3f} rad/s [{actions[:, 1].min():.3f}, {actions[:, 1].max():.3f}]")
     if json_path:
-        import json
-
-        json_path.write_text(json.dumps({"frames": len(actions), "latency_ms": latency.tolist(),
-                                         "actions": actions.tolist()}, indent=2))
+        write_json(json_path, {"frames": len(actions), "latency_ms": latency.tolist(),
+                               "actions": actions.tolist()})
 
 
 @app.command()
@@ -367,7 +389,13 @@ def sweep(
             line += f"  (last: {c['last']} {c['last_status']}{': ' + c['error'] if c.get('error') else ''})"
         console.print(line, highlight=False)
 
-    aggregate = run(config, out, address, report, run=not report_only)
+    try:
+        aggregate = run(config, out, address, report, run=not report_only)
+    except KeyboardInterrupt as exc:
+        what, code = stopped(exc)
+        err.print(f"{what}: the finished trials' report is in {out}/sweep.md; run the same command again to go on "
+                  "(finished trials are skipped, interrupted ones resume)", highlight=False)
+        raise typer.Exit(code) from None
     console.print((out / "sweep.md").read_text(), highlight=False)
     console.print(f"wrote {out}/sweep.json, sweep.md, sweep.png")
     if any(r["failed"] for r in aggregate["rows"]):
@@ -436,9 +464,7 @@ def ssim_check(
                       f"contacts agree on {c['agreement']:.2%} of {c['poses']} poses ({c['disagreements_beyond_5mm']} "
                       f"disagreements beyond 5 mm of touching)", highlight=False)
     if json_path:
-        import json
-
-        json_path.write_text(json.dumps(report, indent=2))
+        write_json(json_path, report)
     if png:
         stages_png(stages, png)
 
@@ -454,14 +480,19 @@ def bench(
     train: Annotated[bool, typer.Option("--train", help="also: training steps/s (collection, update, total)")] = False,
     quick: Annotated[bool, typer.Option(help="few iterations (for tests); figures are rough")] = False,
     curriculum: Annotated[Path, typer.Option(help="schedule for --train")] = Path("curricula/paper.yaml"),
+    soak: Annotated[Optional[int], typer.Option(min=1, help="instead: drive the policy this many env steps on the fast backend (new worlds), memory per worker")] = None,
+    workers: Annotated[int, typer.Option(min=1, help="--soak: worker processes")] = 2,
+    png: Annotated[Optional[Path], typer.Option(help="--soak: PNG of each worker's resident memory against the steps")] = None,
 ) -> None:
-    """What the policy costs (FLOPs, latency, memory) and how fast the simulator and trainer run."""
-    from .evaluation.bench import run_bench, write_json
+    """What the policy costs (FLOPs, latency, memory) and how fast the simulator and trainer run; or a soak."""
+    from .evaluation.bench import run_bench
     from .errors import CheckpointError
     from .evaluation.evaluate import default_checkpoint
 
     if device != "cpu":
         raise typer.BadParameter(f"only cpu is supported here, got '{device}'", param_hint="--device")
+    if soak is not None:
+        return _soak(checkpoint or default_checkpoint(), soak, workers, json_path, png)
     if checkpoint is None:
         try:
             checkpoint = default_checkpoint()
@@ -472,7 +503,37 @@ def bench(
         report = run_bench(checkpoint, threads, sim, train, quick, curriculum)
     _print_bench(report)
     if json_path:
-        write_json(report, json_path)
+        write_json(json_path, report)
+
+
+def _soak(checkpoint: Path, steps: int, workers: int, json_path: Optional[Path], png: Optional[Path]) -> None:
+    """bench --soak: millions of steps, a new world every episode; the figures, the JSON and the memory curve."""
+    from rich.progress import Progress
+
+    from .evaluation.soak import soak as run, soak_png
+
+    with Progress(console=console, disable=not console.is_terminal) as bar:
+        task = bar.add_task(f"soak of {checkpoint.name}", total=steps)
+
+        def report(row: dict, so_far: dict) -> None:
+            bar.advance(task, row["steps"])
+            if not console.is_terminal and row["chunk"] % 20 == 0:
+                console.print(f"soak: chunk {row['chunk']}, worker {row['pid']} at {row['rss_mb']:.0f} MB, "
+                              f"{row['elapsed_s']:.0f} s", highlight=False)
+            if json_path and row["chunk"] % 10 == 0:  # a long soak keeps its figures as it goes
+                write_json(json_path, so_far)
+
+        result = run(checkpoint, steps, workers, progress=report)
+    console.print(f"soak: {result['steps']:,} env steps, {result['episodes']:,} episodes ({result['outcomes']}), "
+                  f"{result['env_steps_per_s']:,} steps/s; resident memory after warm-up grew at most "
+                  f"{result['max_growth_after_warmup']:.1%}", highlight=False)
+    for pid, w in result["per_worker"].items():
+        console.print(f"  worker {pid}: {w['rss_mb_after_warmup']:.0f} MB after warm-up, max "
+                      f"{w['rss_mb_max_after_warmup']:.0f} MB, last {w['rss_mb_last']:.0f} MB", highlight=False)
+    if json_path:
+        write_json(json_path, result)
+    if png:
+        soak_png(result, png)
 
 
 def _print_bench(r: dict) -> None:

@@ -1,5 +1,17 @@
 """Typed errors. Library code raises these; only the CLI turns them into messages and exit codes."""
 
+from pathlib import Path
+
+
+def not_a_file(path: Path, expected: str) -> str | None:
+    """Why `path` cannot be read as `expected` ("a curriculum YAML file"), or None when it is a file."""
+    path = Path(path)
+    if path.is_file():
+        return None
+    if path.is_dir():
+        return f"{path}: is a directory, expected {expected}"
+    return f"{path}: no such file (expected {expected})"
+
 
 class DepthnavError(Exception):
     """Base class: a problem the user can fix, reported as one line (exit code 2 in the CLI)."""
@@ -27,6 +39,14 @@ class WorkerFailed(Exception):
 
 class ParityError(Exception):
     """The exported model does not reproduce the torch policy (exit code 1)."""
+
+
+class WriteFailed(Exception):
+    """A file could not be written (disk full, quota, a read-only folder): the previous one stays (exit code 1)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (what Slurm, Kubernetes, systemd and `timeout` send): handled as Ctrl-C is, exit code 143."""
 
 
 class TrainingDiverged(Exception):

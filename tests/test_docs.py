@@ -21,6 +21,7 @@ DOCS = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md")), REPO / "resul
 TOP = ("depthnav", "curricula", "checkpoints", "results", "docs", "worlds", "sweeps", "tests", "scripts", ".ci")
 PATH = re.compile(rf"^(?:{'|'.join(re.escape(t) for t in TOP)})/[\w./-]*[\w/]$|^(?:Makefile|pyproject\.toml)$")
 PLACEHOLDER = re.compile(r"^[A-Z][A-Z0-9_]*(\.[a-z]+|\.\.\.)?$")  # CURRICULUM, RUN_DIR, REPORT.json, CKPT..., KEY
+GYM_ID = re.compile(r"^depthnav/[A-Z]\w*-v\d+$")  # depthnav/Maze-v0 is a Gymnasium id, not a path
 OUTPUT_OPTIONS = {"--out", "--run-dir", "--png", "--plot", "--video"}  # what a command writes need not exist yet
 
 
@@ -60,7 +61,7 @@ def _quoted_paths(text: str) -> list[str]:
     paths = []
     for m in re.finditer(r"`([^`\s]+)`", text):
         token = m.group(1).rstrip(".,:;)")
-        if PATH.match(token) and not any(ch in token for ch in "<>{}*"):
+        if PATH.match(token) and not any(ch in token for ch in "<>{}*") and not GYM_ID.match(token):
             paths.append(token)
     return paths
 

@@ -168,7 +168,7 @@ def test_eval_bad_input(tmp_path, monkeypatch):
     result = runner.invoke(app, ["eval", "--world", "atlantis"])
     assert result.exit_code == 2 and "no world named 'atlantis'" in result.output
     result = runner.invoke(app, ["eval", "--checkpoint", str(tmp_path / "none.pt")])
-    assert result.exit_code == 2 and "no such checkpoint" in result.output
+    assert result.exit_code == 2 and "no such file (expected a checkpoint file)" in result.output
     monkeypatch.setattr(ev, "PAPER_CHECKPOINT", tmp_path / "paper.pt")
     monkeypatch.setattr(ev, "STUDENT_CHECKPOINT", tmp_path / "student.pt")
     monkeypatch.chdir(tmp_path)

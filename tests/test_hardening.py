@@ -130,7 +130,7 @@ def test_a_worker_that_cannot_build_its_env_says_why(tmp_path):
 
     vec = VecEnv(EnvSpec(str(tmp_path / "gone.yaml"), CameraConfig(), PreprocessConfig(), TaskConfig()), 1, 1)
     try:
-        with pytest.raises(WorkerFailed, match="building the env: ConfigError: .*gone.yaml: no such world file"):
+        with pytest.raises(WorkerFailed, match=r"building the env: ConfigError: .*gone.yaml: no such file \(expected a world file\)"):
             vec.reset([0])
     finally:
         vec.close()

@@ -15,7 +15,7 @@ from typing import Any, Literal, TypeVar, get_args, get_origin, get_type_hints
 
 import yaml
 
-from ..errors import ConfigError
+from ..errors import ConfigError, not_a_file
 
 T = TypeVar("T")
 
@@ -61,8 +61,9 @@ _Loader.add_implicit_resolver(
 
 def load_yaml(path: Path) -> Any:
     """Read a YAML file strictly; any problem is a ConfigError naming the file."""
-    if not path.is_file():
-        raise ConfigError(f"{path}: no such file")
+    problem = not_a_file(path, "a YAML file")
+    if problem:
+        raise ConfigError(problem)
     try:
         text = path.read_text(encoding="utf-8")
     except UnicodeDecodeError as exc:

@@ -7,7 +7,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..data import data_dir
-from ..errors import ConfigError
+from ..errors import ConfigError, not_a_file
 
 WORLDS_DIR = data_dir("worlds")
 SPLITS = {"train": 0, "validation": 1, "test": 2}  # the generator's stream id of each split
@@ -28,8 +28,9 @@ def resolve_world(name_or_path: str | Path) -> Path:
     """A world by name (worlds/NAME.yaml) or by path."""
     path = Path(name_or_path)
     if path.suffix in (".yaml", ".yml"):
-        if not path.is_file():
-            raise ConfigError(f"{path}: no such world file")
+        problem = not_a_file(path, "a world file")
+        if problem:
+            raise ConfigError(problem)
         return path
     candidate = WORLDS_DIR / f"{name_or_path}.yaml"
     if not candidate.is_file():

@@ -21,6 +21,7 @@ from ..sim.camera import contract_camera
 from ..sim.robot import LENGTH_M, WIDTH_M
 from .env import DepthNavEnv, pipeline_params
 from .spec import EnvSpec
+from .workers import map_in_workers
 
 SPIN_FRACTION = 0.5  # an episode "spins" when most of its steps turn in place
 
@@ -145,14 +146,13 @@ def evaluate(spec: EnvSpec, controller: Controller, episodes: int, seed: int,
         finally:
             _WORKER["env"].close()
     else:
-        import multiprocessing as mp
-
-        with mp.get_context("spawn").Pool(workers, _init_worker, (spec, controller)) as pool:
-            for i, (result, ms) in enumerate(pool.imap(_run_seed, seeds)):
-                results.append(result)
-                timings += ms
-                if progress:
-                    progress(i + 1)
+        done = map_in_workers(_run_seed, seeds, workers, "an eval worker", _init_worker, (spec, controller),
+                              doing=lambda s: f"the episode of seed {s}")
+        for i, (result, ms) in enumerate(done):
+            results.append(result)
+            timings += ms
+            if progress:
+                progress(i + 1)
     wall_s = time.perf_counter() - started
     ms = np.array(timings)
     hz = spec.task.control_hz

@@ -23,6 +23,11 @@ import numpy as np
 
 from ..errors import WorkerFailed
 from .spec import EnvSpec
+from .workers import how_it_ended
+
+DOING = {"reset": "resetting its envs", "step": "stepping its envs", "rollout": "collecting a rollout",
+         "critic_obs": "reading the critic's observations", "get_state": "reading its envs' state for a checkpoint",
+         "set_state": "restoring its envs' state"}
 
 
 @dataclass
@@ -91,7 +96,10 @@ class _Slot:
 
 
 def _worker(conn: Any, specs: list[EnvSpec]) -> None:
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C is the trainer's to handle
+    # Ctrl-C and SIGTERM (sent to a whole process group by Kubernetes or Slurm) are the trainer's to handle: it
+    # checkpoints, then closes the workers
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
     slots: list[_Slot] = []
     try:
         try:
@@ -231,29 +239,41 @@ class VecEnv:
         """Send one command to every worker (with its slice of args), gather the answers env by env."""
         k = self.per_worker
         for w, conn in enumerate(self.conns):
-            conn.send((cmd, None if args is None else args[w * k : (w + 1) * k]))
-        answers = self._gather()
+            self._send(w, cmd, (cmd, None if args is None else args[w * k : (w + 1) * k]))
+        answers = self._gather(cmd)
         return [item for answer in answers for item in answer]
 
-    def _gather(self) -> list:
+    def _send(self, w: int, cmd: str, message: tuple) -> None:
+        try:
+            self.conns[w].send(message)
+        except (BrokenPipeError, ConnectionResetError):
+            raise self._died(w, cmd) from None
+
+    def _gather(self, cmd: str) -> list:
         """Every worker's answer (all read, so none is left in a pipe); then the first failure, if any, is raised."""
         answers, failure = [], None
         for w in range(len(self.conns)):
             try:
-                answers.append(self._recv(w))
+                answers.append(self._recv(w, cmd))
             except WorkerFailed as exc:
                 failure = failure or exc
         if failure is not None:
             raise failure
         return answers
 
-    def _recv(self, w: int) -> Any:
+    def _died(self, w: int, cmd: str) -> WorkerFailed:
+        """The error for a worker that is gone: which, how it ended, what it was doing."""
+        proc = self.procs[w]
+        proc.join(timeout=2)  # reap it, so its exit code or signal is known
+        return WorkerFailed(f"worker {w} (pid {proc.pid}, envs {w * self.per_worker}-{(w + 1) * self.per_worker - 1}) "
+                            f"died, {how_it_ended(proc.exitcode)}, while {DOING.get(cmd, cmd)}")
+
+    def _recv(self, w: int, cmd: str) -> Any:
         """Worker w's answer; its failure (or death) becomes a WorkerFailed naming the env."""
         try:
             answer = self.conns[w].recv()
         except (EOFError, ConnectionResetError):
-            raise WorkerFailed(f"worker {w} (envs {w * self.per_worker}-{(w + 1) * self.per_worker - 1}) died "
-                               f"(exit code {self.procs[w].exitcode})") from None
+            raise self._died(w, cmd) from None
         if isinstance(answer, _Failure):
             env = "" if answer.slot is None else f"env {w * self.per_worker + answer.slot} "
             raise WorkerFailed(f"{env}in worker {w} failed: {answer.message}")
@@ -269,9 +289,9 @@ class VecEnv:
         """Every worker collects len(noise) steps of its envs from obs under the policy (see `_rollout`);
         noise is (steps, envs, 2). One answer per worker, in env order."""
         k = self.per_worker
-        for w, conn in enumerate(self.conns):
-            conn.send(("rollout", (policy, obs[w * k : (w + 1) * k], noise[:, w * k : (w + 1) * k])))
-        return self._gather()
+        for w in range(len(self.conns)):
+            self._send(w, "rollout", ("rollout", (policy, obs[w * k : (w + 1) * k], noise[:, w * k : (w + 1) * k])))
+        return self._gather("rollout")
 
     def critic_obs(self) -> np.ndarray:
         """Each env's teacher observation now (privileged specs): after a reset or a restored state."""
@@ -282,9 +302,9 @@ class VecEnv:
 
     def set_states(self, states: list[dict]) -> None:
         k = self.per_worker
-        for w, conn in enumerate(self.conns):
-            conn.send(("set_state", states[w * k : (w + 1) * k]))
-        self._gather()
+        for w in range(len(self.conns)):
+            self._send(w, "set_state", ("set_state", states[w * k : (w + 1) * k]))
+        self._gather("set_state")
 
     def close(self) -> None:
         for conn in self.conns:
@@ -296,4 +316,4 @@ class VecEnv:
         for proc in self.procs:
             proc.join(timeout=5)
             if proc.is_alive():
-                proc.terminate()
+                proc.kill()  # it ignores SIGTERM

@@ -8,7 +8,6 @@ and tanh are not counted).
 
 from __future__ import annotations
 
-import json
 import os
 import subprocess
 import sys
@@ -315,6 +314,3 @@ def run_bench(checkpoint: Path | None, threads: int, sim: bool, train: bool, qui
             report["train_fast"] = train_figures(curriculum, 1 if quick else 3, "fast")
     return report
 
-
-def write_json(report: dict[str, Any], path: Path) -> None:
-    path.write_text(json.dumps(report, indent=2))

@@ -9,7 +9,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ..errors import ConfigError
+from ..errors import ConfigError, not_a_file
 
 
 def _train_index(name: object) -> int | None:
@@ -20,10 +20,11 @@ def _train_index(name: object) -> int | None:
 
 def read_train_report(path: Path) -> list[dict[str, Any]]:
     """The per-episode results of an eval report on the train split (ConfigError naming the file otherwise)."""
+    problem = not_a_file(path, "a `depthnav eval --json` report")
+    if problem:
+        raise ConfigError(problem)
     try:
         report = json.loads(Path(path).read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: no such file (expected a `depthnav eval --json` report)") from None
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise ConfigError(f"{path}: not a JSON eval report ({exc.__class__.__name__})") from None
     if not isinstance(report, dict) or report.get("world") != "procedural:train":

@@ -16,7 +16,8 @@ from ..config.strictyaml import apply_overrides, build, to_dict
 from ..config.schema import RunConfig
 from ..errors import ConfigError
 from ..rl import checkpoint as ckpt
-from ..rl.checkpoint import atomic_write, load_policy
+from ..files import atomic_write
+from ..rl.checkpoint import load_policy
 from ..config.world_names import check_world, split_of
 from .evaluate import controller_for, eval_spec, evaluate, results_json, summarize
 

@@ -11,6 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..files import save_figure  # noqa: E402
+
 
 OUTCOME_COLOURS = {"success": "tab:green", "collision": "tab:red", "timeout": "tab:orange"}
 
@@ -62,7 +64,7 @@ def trajectories_png(world_name: str, results, out: Path, title: str, grid: int 
             ax.axis("off")
         fig.suptitle(title)
         fig.tight_layout()
-        fig.savefig(out)
+        save_figure(fig, out)
         plt.close(fig)
     finally:
         pb.disconnect(client)
@@ -102,7 +104,7 @@ def worlds_png(names: list[str], out: Path, indices: list[int] | None = None) ->
     for ax in list(axes.flat)[len(specs):]:
         ax.axis("off")
     fig.tight_layout()
-    fig.savefig(out)
+    save_figure(fig, out)
     plt.close(fig)
 
 
@@ -121,5 +123,5 @@ def trajectories(world, results, out: Path, title: str) -> None:
     ax.legend(handles=handles, loc="upper right", fontsize=8)
     ax.set_title(title)
     fig.tight_layout()
-    fig.savefig(out)
+    save_figure(fig, out)
     plt.close(fig)

@@ -31,6 +31,7 @@ from ..config.world_names import split_of
 
 POSES_PER_WORLD = 50  # generated splits: a new world every 50 poses
 from ..runtime.preprocess import Pipeline, depth_to_gray, resize
+from ..files import save_figure
 
 
 def ssim(a: np.ndarray, b: np.ndarray) -> float:
@@ -90,7 +91,7 @@ def stages_png(stages: dict[str, np.ndarray], out: Path) -> None:
         ax.axis("off")
     fig.suptitle("pipeline stages (grayscale 0-255 = 0-7.3 m; black = no data)")
     fig.tight_layout()
-    fig.savefig(out)
+    save_figure(fig, out)
     plt.close(fig)
 
 

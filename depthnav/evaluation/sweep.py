@@ -31,6 +31,7 @@ import numpy as np
 from ..config.distill import load_distill_config
 from ..config.schema import load_run_config
 from ..config.sweep import SweepConfig
+from ..files import save_figure, write_json
 
 
 @dataclass(frozen=True)
@@ -62,7 +63,7 @@ def run_trial(config: SweepConfig, trial: Trial, out: str) -> dict:
     folder.mkdir(parents=True, exist_ok=True)
     record = {"row": trial.row, "seed": trial.seed, "host": socket.gethostname(), "pid": os.getpid(),
               "node": _node_id()}
-    _write_json(folder / "started.json", record)  # where the trial runs (or ran last): host, process, Ray node
+    write_json(folder / "started.json", record)  # where the trial runs (or ran last): host, process, Ray node
     started = time.perf_counter()
     try:
         record.update(_train_and_eval(config, trial, folder))
@@ -72,7 +73,7 @@ def run_trial(config: SweepConfig, trial: Trial, out: str) -> dict:
                       traceback=traceback.format_exc(limit=5))
     record["wall_s"] = time.perf_counter() - started
     if record["status"] == "done":
-        _write_json(folder / "trial.json", record)
+        write_json(folder / "trial.json", record)
     return record
 
 
@@ -150,12 +151,6 @@ def _node_id() -> str | None:
         return None
 
 
-def _write_json(path: Path, data: dict) -> None:
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(data, indent=2))
-    os.replace(tmp, path)
-
-
 # -- the sweep --------------------------------------------------------------------------------------------
 def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callable[[dict], None],
           run: bool = True) -> dict:
@@ -203,6 +198,9 @@ def sweep(config: SweepConfig, out: Path, address: str | None, progress: Callabl
                 count_pending()
                 counts["done" if record["status"] == "done" else "failed"] += 1
                 progress({**counts, "last": trial.key, "last_status": record["status"], "error": record.get("error")})
+        except KeyboardInterrupt:  # Ctrl-C or SIGTERM: the finished trials' report, then stop (the CLI says how to go on)
+            write_reports(aggregate_records(config, records), out)
+            raise
         finally:
             ray.shutdown()
     aggregate = aggregate_records(config, records)
@@ -263,7 +261,7 @@ def _median(values: list) -> float | None:
 
 def write_reports(aggregate: dict, out: Path) -> None:
     """sweep.json, sweep.md (a markdown table) and sweep.png (rows x success with intervals)."""
-    _write_json(out / "sweep.json", aggregate)
+    write_json(out / "sweep.json", aggregate)
     worlds = aggregate["eval"]["worlds"]
     lines = [f"| row | seeds | {' | '.join(f'success on {w}' for w in worlds)} | episodes | converged |",
              "|---" * (4 + len(worlds)) + "|"]
@@ -298,5 +296,5 @@ def write_reports(aggregate: dict, out: Path) -> None:
     ax.set_title(f"sweep: mean of {len(aggregate['seeds'])} seeds, 95% t-interval")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(out / "sweep.png")
+    save_figure(fig, out / "sweep.png")
     plt.close(fig)

@@ -9,22 +9,19 @@ Every integer that does not fit 64 bits (numpy's PCG64 state) is stored as a str
 
 from __future__ import annotations
 
-import contextlib
 import hashlib
-import os
 import random
 import shutil
-import signal
-import threading
 from pathlib import Path
-from typing import Any, BinaryIO, Callable
+from typing import Any
 
 import numpy as np
 import torch
 
 from .. import __version__
 from ..config.schema import RunConfig
-from ..errors import CheckpointError, ConfigError, RunDirError
+from ..errors import CheckpointError, ConfigError, RunDirError, not_a_file
+from ..files import atomic_write
 from .policy import ActorCritic
 from ..config.strictyaml import build, to_dict
 
@@ -69,59 +66,21 @@ def fresh_run_dir(run_dir: Path, force: bool, hint: str) -> None:
 def save(path: Path, payload: dict[str, Any]) -> None:
     """Write atomically: a temp file in the same folder, fsync, os.replace. A kill leaves the old file whole.
 
-    Ctrl-C is held back while the file is written (a KeyboardInterrupt inside torch.save surfaced as the zip
-    writer's RuntimeError, exit 1); it is raised as soon as the write is done.
+    Ctrl-C and SIGTERM are held back while the file is written (a KeyboardInterrupt inside torch.save surfaced as
+    the zip writer's RuntimeError, exit 1); they are raised as soon as the write is done. A failed write (disk full,
+    quota, read-only folder) is a WriteFailed naming the file, and the previous file stays.
     """
     payload = {"schema": SCHEMA, "version": VERSION,
                "versions": {"depthnav": __version__, "torch": str(torch.__version__)}, **payload}
     atomic_write(path, lambda f: torch.save(payload, f))
 
 
-def atomic_write(path: Path, write: Callable[[BinaryIO], None]) -> None:
-    """`write(file)` into a temp file in the same folder, fsync, os.replace, with Ctrl-C held back meanwhile."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    with _ctrl_c_deferred():
-        with open(tmp, "wb") as f:
-            write(f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-        dir_fd = os.open(path.parent, os.O_RDONLY)
-        try:
-            os.fsync(dir_fd)
-        finally:
-            os.close(dir_fd)
-
-
-@contextlib.contextmanager
-def _ctrl_c_deferred():
-    """Record a SIGINT during the block and raise it after.
-
-    A Python handler, not a blocked signal mask: with SIGINT blocked in the main thread the kernel hands the
-    signal to a torch worker thread, and CPython 3.11 then never wakes the main thread to raise it (a
-    Ctrl-C lost under load, the run went on to the end and exited 0).
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    caught: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, frame: caught.append(signum))
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGINT, previous)
-    if caught and callable(previous):
-        previous(signal.SIGINT, None)  # the default handler raises KeyboardInterrupt
-    elif caught and previous == signal.SIG_DFL:
-        raise KeyboardInterrupt
-
-
 def load(path: Path) -> dict[str, Any]:
     """Read and check a checkpoint; every way it can be bad is a one-line CheckpointError naming the file."""
     path = Path(path)
-    if not path.is_file():
-        raise CheckpointError(f"{path}: no such checkpoint")
+    problem = not_a_file(path, "a checkpoint file")
+    if problem:
+        raise CheckpointError(problem)
     if path.stat().st_size == 0:
         raise CheckpointError(f"{path}: empty file (0 bytes), not a checkpoint")
     try:

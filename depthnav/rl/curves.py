@@ -12,6 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..files import save_figure  # noqa: E402
+
 
 def moving_average(values: np.ndarray, window: int) -> np.ndarray:
     """Trailing mean over up to `window` values (same length as the input)."""
@@ -62,11 +64,9 @@ def distill_curve(rows: list[dict], out: Path) -> None:
 
 
 def _save(fig, out: Path) -> None:
-    """Write the figure under a temporary name, then move it into place: a failed write leaves the old PNG."""
+    """Write the figure atomically (files.py): a failed write leaves the old PNG."""
     fig.tight_layout()
-    tmp = out.with_name(f".{out.stem}.tmp.png")
     try:
-        fig.savefig(tmp)
+        save_figure(fig, out)
     finally:
         plt.close(fig)
-    tmp.replace(out)

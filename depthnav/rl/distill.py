@@ -20,8 +20,7 @@ The student file is an ordinary policy checkpoint (the paper's network, the dept
 from __future__ import annotations
 
 import csv
-import json
-import multiprocessing as mp
+import io
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -37,7 +36,9 @@ from ..config.strictyaml import build, load_yaml, to_dict
 from ..envs.baselines import GoalFieldExpert
 from ..envs.episodes import controller_for, eval_spec, evaluate
 from ..envs.spec import EnvSpec
+from ..envs.workers import map_in_workers
 from ..errors import CheckpointError, RunDirError
+from ..files import atomic_write, write_json, write_text
 from . import checkpoint as ckpt
 from .curves import distill_curve
 from .policy import ActorCritic
@@ -213,49 +214,48 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
             obs, act = _load_round(run_dir, rnd)
             data_obs.append(obs)
             data_act.append(act)
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(config.workers) as pool:
-        for rnd in range(first, config.rounds):
-            started = time.perf_counter()
-            beta = config.beta[min(rnd, len(config.beta) - 1)]
-            weights = {"shape": shape, "weights": {k: v.clone() for k, v in student.state_dict().items()}}
-            share = -(-config.frames_per_round // config.workers)
-            jobs = [(config, teacher_file, weights, beta, config.seed * 1000 + rnd * 16 + w, share)
-                    for w in range(config.workers)]
-            parts = pool.map(_collect, jobs)
-            collect_s = time.perf_counter() - started
-            data_obs.append(np.concatenate([p[0] for p in parts]))
-            data_act.append(np.concatenate([p[1] for p in parts]))
-            _save_round(run_dir, rnd, data_obs[-1], data_act[-1])
-            episodes = sum(p[2]["episodes"] for p in parts)
-            collisions = sum(p[2]["collisions"] for p in parts)
-            t0 = time.perf_counter()
-            loss = _fit(student, optimizer, np.concatenate(data_obs), np.concatenate(data_act), config)
-            fit_s = time.perf_counter() - t0
-            t0 = time.perf_counter()
-            outcomes = _validate(config, student, student_config)
-            val_s = time.perf_counter() - t0
-            success = float(np.mean([o == "success" for o in outcomes]))
-            collision = float(np.mean([o == "collision" for o in outcomes]))
-            row = {"round": rnd, "beta": beta, "frames": int(sum(len(a) for a in data_act)), "episodes": episodes,
-                   "collision_episodes": collisions, "loss": round(loss, 6), "val_success": success,
-                   "val_collision": collision, "collect_s": round(collect_s, 1), "fit_s": round(fit_s, 1),
-                   "val_s": round(val_s, 1)}
-            rows.append(row)
-            _write_rows(run_dir / "metrics.csv", rows)
-            payload = {**ckpt.policy_payload(student, student_config), "distill_round": rnd, "val_success": success}
-            # every round's student (2.7 MB each, the critic included): a 30-episode check cannot tell rounds
-            # apart, a later pick on more episodes can
-            ckpt.save(run_dir / "rounds" / f"round{rnd}.pt", payload)
-            if success > best:  # before latest.pt: a kill in between redoes this round, which writes it again
-                best = success
-                ckpt.save(run_dir / "student.pt", payload)
-            ckpt.save(run_dir / "latest.pt", {**payload, "distill_state": {
-                "round": rnd, "rows": rows, "best": best, "optimizer": optimizer.state_dict(),
-                "torch_rng": torch.get_rng_state(), "teacher_sha256": teacher_sha}})
-            report(row)
+    for rnd in range(first, config.rounds):
+        started = time.perf_counter()
+        beta = config.beta[min(rnd, len(config.beta) - 1)]
+        weights = {"shape": shape, "weights": {k: v.clone() for k, v in student.state_dict().items()}}
+        share = -(-config.frames_per_round // config.workers)
+        jobs = [(config, teacher_file, weights, beta, config.seed * 1000 + rnd * 16 + w, share)
+                for w in range(config.workers)]
+        parts = list(map_in_workers(_collect, jobs, config.workers, "a DAgger collection worker",
+                                   doing=lambda job: f"round {rnd}'s collection"))
+        collect_s = time.perf_counter() - started
+        data_obs.append(np.concatenate([p[0] for p in parts]))
+        data_act.append(np.concatenate([p[1] for p in parts]))
+        _save_round(run_dir, rnd, data_obs[-1], data_act[-1])
+        episodes = sum(p[2]["episodes"] for p in parts)
+        collisions = sum(p[2]["collisions"] for p in parts)
+        t0 = time.perf_counter()
+        loss = _fit(student, optimizer, np.concatenate(data_obs), np.concatenate(data_act), config)
+        fit_s = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        outcomes = _validate(config, student, student_config)
+        val_s = time.perf_counter() - t0
+        success = float(np.mean([o == "success" for o in outcomes]))
+        collision = float(np.mean([o == "collision" for o in outcomes]))
+        row = {"round": rnd, "beta": beta, "frames": int(sum(len(a) for a in data_act)), "episodes": episodes,
+               "collision_episodes": collisions, "loss": round(loss, 6), "val_success": success,
+               "val_collision": collision, "collect_s": round(collect_s, 1), "fit_s": round(fit_s, 1),
+               "val_s": round(val_s, 1)}
+        rows.append(row)
+        _write_rows(run_dir / "metrics.csv", rows)
+        payload = {**ckpt.policy_payload(student, student_config), "distill_round": rnd, "val_success": success}
+        # every round's student (2.7 MB each, the critic included): a 30-episode check cannot tell rounds
+        # apart, a later pick on more episodes can
+        ckpt.save(run_dir / "rounds" / f"round{rnd}.pt", payload)
+        if success > best:  # before latest.pt: a kill in between redoes this round, which writes it again
+            best = success
+            ckpt.save(run_dir / "student.pt", payload)
+        ckpt.save(run_dir / "latest.pt", {**payload, "distill_state": {
+            "round": rnd, "rows": rows, "best": best, "optimizer": optimizer.state_dict(),
+            "torch_rng": torch.get_rng_state(), "teacher_sha256": teacher_sha}})
+        report(row)
     summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher, "teacher_sha256": teacher_sha}
-    (run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+    write_json(run_dir / "summary.json", summary)
     import shutil
 
     shutil.rmtree(run_dir / "data", ignore_errors=True)  # the aggregate (~190 MB a round of 40k frames) is done with
@@ -265,7 +265,7 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
 
 def _save_round(run_dir: Path, rnd: int, obs: np.ndarray, actions: np.ndarray) -> None:
     """One round's frames and labels, written atomically as checkpoints are."""
-    ckpt.atomic_write(run_dir / "data" / f"round{rnd}.npz", lambda f: np.savez(f, obs=obs, actions=actions))
+    atomic_write(run_dir / "data" / f"round{rnd}.npz", lambda f: np.savez(f, obs=obs, actions=actions))
 
 
 def _load_round(run_dir: Path, rnd: int) -> tuple[np.ndarray, np.ndarray]:
@@ -328,7 +328,8 @@ def keyframe_weights(obs: np.ndarray, target: torch.Tensor, keyframe_weight: flo
 
 
 def _write_rows(path: Path, rows: list[dict]) -> None:
-    with open(path, "w", newline="") as f:
-        writer = csv.DictWriter(f, list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
+    text = io.StringIO()
+    writer = csv.DictWriter(text, list(rows[0]))
+    writer.writeheader()
+    writer.writerows(rows)
+    write_text(path, text.getvalue())

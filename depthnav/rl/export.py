@@ -23,6 +23,7 @@ import torch
 from .. import __version__
 from ..sim.camera import contract_camera
 from ..sim.robot import LENGTH_M, WIDTH_M
+from ..files import write_json
 from .checkpoint import fresh_run_dir, load_policy, sha256
 from ..config.schema import RunConfig
 from ..runtime.deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
@@ -137,7 +138,7 @@ def export(checkpoint: Path, out: Path, force: bool = False, int8: bool = True,
     np.savez_compressed(out / "frames.npz", frames=raw)
     export_onnx(actor, shape, out / "policy.onnx")
     contract = build_contract(config, checkpoint, shape, "policy.onnx")
-    (out / CONTRACT).write_text(json.dumps(contract, indent=2))
+    write_json(out / CONTRACT, contract)
     nav = Navigator.from_export(out)
     observations = []  # the deploy runtime's own preprocessing, with its own previous commands
     for f in raw:
@@ -151,7 +152,7 @@ def export(checkpoint: Path, out: Path, force: bool = False, int8: bool = True,
         quantize(out / "policy.onnx", out / "policy.int8.onnx")
         contract["quantized"] = {"file": "policy.int8.onnx", "scheme": "dynamic int8 weights (onnxruntime)",
                                  "max_abs_diff": parity(out / "policy.int8.onnx", actor, observations)}
-    (out / CONTRACT).write_text(json.dumps(contract, indent=2))
+    write_json(out / CONTRACT, contract)
     if err > PARITY_TOLERANCE:
         raise ParityError(f"ONNX output differs from torch by {err:.2e} > {PARITY_TOLERANCE:.0e} on {len(raw)} frames")
     return contract

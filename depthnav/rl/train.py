@@ -8,7 +8,6 @@ moment loses at most one rollout and `resume()` continues it bit-exactly (same s
 from __future__ import annotations
 
 import csv
-import json
 import os
 import random
 import time
@@ -25,7 +24,8 @@ from ..config.strictyaml import to_dict
 from ..envs.episodes import controller_for, eval_spec, evaluate
 from ..envs.spec import EnvSpec
 from ..envs.vecenv import VecEnv
-from ..errors import CheckpointError, RunDirError
+from ..errors import CheckpointError, RunDirError, WriteFailed
+from ..files import write_json
 from . import checkpoint as ckpt
 from .curves import learning_curve
 from .policy import ActorCritic
@@ -267,11 +267,14 @@ class Trainer:
     def write_row(self, row: dict[str, Any]) -> None:
         path = self.run_dir / "metrics.csv"
         new = not path.exists() or path.stat().st_size == 0
-        with open(path, "a", newline="") as f:
-            writer = csv.DictWriter(f, METRIC_FIELDS)
-            if new:
-                writer.writeheader()
-            writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
+        try:  # appended, not rewritten: resume cuts the file back to the checkpoint's length, a torn row included
+            with open(path, "a", newline="") as f:
+                writer = csv.DictWriter(f, METRIC_FIELDS)
+                if new:
+                    writer.writeheader()
+                writer.writerow({k: ("" if v is None else v) for k, v in row.items()})
+        except OSError as exc:
+            raise WriteFailed(f"{path}: could not append a row ({exc.strerror}); the last checkpoint is kept") from None
 
     def log_episode(self, stage: StageConfig, episode: dict[str, Any]) -> None:
         pr = self.progress
@@ -354,7 +357,7 @@ class Trainer:
         pr = self.progress
         summary = {"finished": pr.stage >= len(self.config.stages), "steps": pr.step, "updates": pr.update,
                    "episodes": pr.episodes, "stages": pr.stages_done, "max_steps": pr.max_steps}
-        (self.run_dir / "summary.json").write_text(json.dumps(summary, indent=2))
+        write_json(self.run_dir / "summary.json", summary)
 
 
 def _tensorboard(run_dir: Path):

@@ -26,7 +26,7 @@ from typing import Any
 import numpy as np
 import onnxruntime as ort
 
-from ..errors import FrameError, RunDirError
+from ..errors import FrameError, RunDirError, not_a_file
 from .history import History, with_action_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
 from .safety import SafetyStop
@@ -144,8 +144,9 @@ def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:
     """Shadow mode: the export on recorded frames; returns actions (N x 2) and latency per frame (ms)."""
     import time
 
-    if not Path(frames_file).is_file():
-        raise RunDirError(f"{frames_file}: no such replay file")
+    problem = not_a_file(frames_file, "a replay file (.npz)")
+    if problem:
+        raise RunDirError(problem)
     try:
         data = np.load(frames_file)
     except Exception as exc:  # numpy raises several types for non-npz input

@@ -1,0 +1,63 @@
+"""A function over items in spawned worker processes, results in order, that never hangs on a dead worker.
+
+multiprocessing.Pool does not notice a worker that dies (SIGKILL from the OOM killer, a crash): the parent waits
+forever. ProcessPoolExecutor does (BrokenProcessPool, within a moment); here that becomes a WorkerFailed naming
+the worker's pid, how it ended and what was in progress. Workers ignore Ctrl-C (the parent's to handle); when the
+parent stops (Ctrl-C, SIGTERM, an error) the workers are killed, so none is left behind.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import signal
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Callable, Iterable, Iterator
+
+from ..errors import WorkerFailed
+
+
+def how_it_ended(exitcode: int | None) -> str:
+    """'killed by SIGKILL', 'exit code 3', or 'still running'."""
+    if exitcode is None:
+        return "still running"
+    if exitcode < 0:
+        try:
+            return f"killed by {signal.Signals(-exitcode).name}"
+        except ValueError:
+            return f"killed by signal {-exitcode}"
+    return f"exit code {exitcode}"
+
+
+def _start(initializer: Callable | None, initargs: tuple) -> None:
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if initializer is not None:
+        initializer(*initargs)
+
+
+def map_in_workers(fn: Callable[[Any], Any], items: Iterable[Any], workers: int, what: str,
+                   initializer: Callable | None = None, initargs: tuple = (),
+                   doing: Callable[[Any], str] = lambda item: f"item {item!r}") -> Iterator[Any]:
+    """fn(item) for every item in `workers` spawned processes, yielded in the items' order. `what` names the
+    workers in an error ('an eval worker'); doing(item) says what the first unfinished item was."""
+    items = list(items)
+    executor = ProcessPoolExecutor(workers, mp_context=mp.get_context("spawn"), initializer=_start,
+                                   initargs=(initializer, initargs))
+    processes = []
+    try:
+        futures = [executor.submit(fn, item) for item in items]
+        processes = list(executor._processes.values())  # for the error: which one died, and how
+        for item, future in zip(items, futures):
+            try:
+                yield future.result()
+            except BrokenProcessPool:
+                dead = [p for p in processes if not p.is_alive()] or processes
+                dead[0].join(timeout=2)  # reaped, so its exit code or signal is known
+                ended = f"pid {dead[0].pid} {how_it_ended(dead[0].exitcode)}"
+                raise WorkerFailed(f"{what} ({ended}) died while {doing(item)} was in progress") from None
+    finally:
+        processes = processes or list((executor._processes or {}).values())
+        for p in processes:
+            if p.is_alive():
+                p.kill()
+        executor.shutdown(wait=True, cancel_futures=True)
