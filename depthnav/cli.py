@@ -18,7 +18,7 @@ from typing import Annotated, Callable, Optional
 import typer
 from rich.console import Console
 
-from .errors import DepthnavError, Terminated, TrainingDiverged, WorkerFailed, WriteFailed
+from .errors import ConfigError, DepthnavError, Terminated, TrainingDiverged, WorkerFailed, WriteFailed
 from .files import write_json
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
@@ -226,6 +226,8 @@ def eval_(
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task/safety config, e.g. preprocess.inpaint=false")] = None,
     workers: Annotated[int, typer.Option(min=1, help="processes to spread the episodes over (results identical to 1)")] = 1,
     sim: Annotated[str, typer.Option(help="simulation backend: pybullet (the reference) | fast (ray casting)")] = "pybullet",
+    task: Annotated[Optional[str], typer.Option(help="roam (the paper's) | pointgoal (a goal point from odometry); default: the policy's")] = None,
+    goal: Annotated[Optional[str], typer.Option(help="pointgoal: this goal point X,Y (metres) in every episode")] = None,
 ) -> None:
     """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
     if replay is not None:
@@ -242,8 +244,13 @@ def eval_(
     if policy == "learned" or checkpoint is not None:
         source = checkpoint or ev.default_checkpoint()
         model, config, _ = load_policy(source)
-    if set_:
-        config = ev.override(config, set_)
+    overrides = list(set_ or []) + _task_overrides(task, goal)
+    trained_for = config.task.kind if config else None
+    if overrides:
+        config = ev.override(config, overrides)
+    if model is not None and config.task.kind != trained_for:
+        raise ConfigError(f"--task {config.task.kind}: {source} was trained for {trained_for}, its input has "
+                          f"{'no' if trained_for == 'roam' else 'a'} goal")
     spec = ev.eval_spec(config, world, time_limit, sim)
     controller = ev.make_controller(policy, spec, model, stochastic, config)
     recorder = None
@@ -267,7 +274,7 @@ def eval_(
                                       workers)
     report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
                                     "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic, "sim": sim,
-                                    "overrides": list(set_ or []), **timing})
+                                    "task": spec.task.kind, "overrides": overrides, **timing})
     _print_report(report)
     if json_path:
         write_json(json_path, {**report, "per_episode": ev.results_json(results)})
@@ -321,6 +328,22 @@ def hard_worlds(
     print("[" + ", ".join(map(str, mine(report, teacher))) + "]")  # plain print: rich would wrap it for `$(...)`
 
 
+def _task_overrides(task: Optional[str], goal: Optional[str]) -> list[str]:
+    """--task and --goal as the config overrides they are (task.kind, task.goal)."""
+    out = []
+    if task is not None:
+        if task not in ("roam", "pointgoal"):
+            raise typer.BadParameter(f"expected roam or pointgoal, got '{task}'", param_hint="--task")
+        out.append(f"task.kind={task}")
+    if goal is not None:
+        try:
+            x, y = (float(v) for v in goal.split(","))
+        except ValueError:
+            raise typer.BadParameter(f"expected X,Y in metres, got '{goal}'", param_hint="--goal") from None
+        out += ([] if task else ["task.kind=pointgoal"]) + [f"task.goal=[{x}, {y}]"]
+    return out
+
+
 def _print_report(report: dict) -> None:
     from rich.table import Table
 
@@ -334,6 +357,8 @@ def _print_report(report: dict) -> None:
             ("collision-free survival", f"{report['survival_rate']:.1%}"),
             ("collisions by class", ", ".join(f"{k} {v}" for k, v in report["collisions_by_class"].items())),
             ("timeout rate", f"{report['timeout_rate']:.1%}"),
+            *([("SPL (mean shortest path)", f"{report['spl']:.3f} ({report['mean_geodesic_m']:.1f} m)")]
+              if report.get("spl") is not None else []),
             ("mean navigation time (successes)", "n/a" if nav is None else f"{nav:.1f} s"),
             ("mean path length", f"{report['mean_path_length_m']:.2f} m"),
             ("mean |angular velocity|", f"{report['mean_abs_angular_velocity']:.3f} rad/s"),

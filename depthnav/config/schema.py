@@ -124,8 +124,34 @@ class PreprocessConfig:
 
 
 @dataclass(frozen=True)
+class OdometryConfig:
+    """Pointgoal: how the robot's own pose estimate drifts from the truth, as wheel odometry does (envs/pointgoal.py).
+    Each episode draws a wheel-scale error (distances read x (1 + N(0, scale_std))) and a turn-scale error (turns
+    read x (1 + N(0, turn_scale_std))); the heading also takes a random walk of heading_walk_deg x sqrt(metres
+    driven). All 0: perfect odometry. The defaults, on by default in training and evaluation, give a position error
+    of about 1-2% of the distance driven (tests/test_pointgoal.py measures it)."""
+
+    scale_std: float = 0.01
+    turn_scale_std: float = 0.01
+    heading_walk_deg: float = 0.5
+
+    def __post_init__(self) -> None:
+        check(0 <= self.scale_std <= 0.5, "scale_std", f"must be in [0, 0.5], got {self.scale_std}")
+        check(0 <= self.turn_scale_std <= 0.5, "turn_scale_std", f"must be in [0, 0.5], got {self.turn_scale_std}")
+        check(0 <= self.heading_walk_deg <= 20, "heading_walk_deg", f"must be in [0, 20] deg, got {self.heading_walk_deg}")
+
+
+@dataclass(frozen=True)
 class TaskConfig:
     """Reward, collision and episode limits."""
+
+    # roam: the paper's task, drive on without a collision (reaching the goal region is a success). pointgoal:
+    # every episode has a goal point, which the policy observes in its own frame from (drifting) odometry; success
+    # is the robot's centre within goal_radius_m of it, and the episode ends there (envs/pointgoal.py)
+    kind: Literal["roam", "pointgoal"] = "roam"
+    goal_radius_m: float = 0.3
+    goal: Optional[tuple[float, float]] = None  # pointgoal: this goal point (x, y in metres) in every episode
+    odometry: OdometryConfig = field(default_factory=OdometryConfig)
 
     collision_penalty: float = -100.0
     motion_reward: float = 1.0  # scale of the paper's v / (|w| + 0.1) term (a teacher may drop it: 0)
@@ -174,6 +200,8 @@ class TaskConfig:
         check(not self.wall_follow_towards_goal or self.progress_reward > 0, "wall_follow_towards_goal",
               "needs progress_reward > 0 (the shortest-path distance it reads)")
         check(self.step_penalty >= 0, "step_penalty", f"must be >= 0, got {self.step_penalty}")
+        check(0.05 <= self.goal_radius_m <= 2, "goal_radius_m", f"must be in [0.05, 2] m, got {self.goal_radius_m}")
+        check(self.goal is None or self.kind == "pointgoal", "goal", "is a pointgoal setting (task.kind: pointgoal)")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
         check(self.goal_reward >= 0, "goal_reward", f"must be >= 0, got {self.goal_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")
@@ -206,8 +234,13 @@ class ObservationConfig:
     # depth: two constant planes after the frames holding the previous command (v / v_max, w / w_max), the
     # student's counterpart of the teacher's last_action (history.with_action_planes); the runtime keeps its own
     action_planes: bool = False
+    # pointgoal (task.kind): the goal as (min(distance / goal_range_m, 1), cos, sin of its bearing) in the robot's
+    # frame from odometry (Habitat's encoding): three more values of a teacher's vector, three constant planes of
+    # a depth student's input after the command planes
+    goal_range_m: float = 10.0
 
     def __post_init__(self) -> None:
+        check(1 <= self.goal_range_m <= 100, "goal_range_m", f"must be in [1, 100] m, got {self.goal_range_m}")
         check(1 <= self.history <= 8, "history", f"must be in [1, 8] frames, got {self.history}")
         check(1 <= self.history_stride <= 20, "history_stride", f"must be in [1, 20] steps, got {self.history_stride}")
         check(self.rays >= 2, "rays", f"must be >= 2, got {self.rays}")

@@ -190,9 +190,8 @@ def near_wall_cost(occ: np.ndarray) -> np.ndarray:
 
 
 def goal_cells(world: World) -> np.ndarray:
-    """The goal region ('G' cells) on the 5 cm maps (built as wall_map builds the walls)."""
-    k = int(round(world.spec.cell_m / MAP_RES_M))
-    return np.kron(world.goal_cells, np.ones((k, k), bool))
+    """The goal region (the G cells, or a pointgoal episode's disk) on the 5 cm maps."""
+    return world.goal_mask(MAP_RES_M, world.static_map.shape)
 
 
 def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarray | None:

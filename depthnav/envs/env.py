@@ -36,7 +36,8 @@ import numpy as np
 
 from ..config.schema import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
 from ..config.world_names import split_of
-from ..runtime.history import History, scaled_command, with_action_planes
+from ..errors import ConfigError
+from ..runtime.history import History, scaled_command, with_action_planes, with_planes
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..runtime.safety import floor_depth
 from ..sim.camera import DepthCamera, apply_artefacts, render_size
@@ -46,6 +47,7 @@ from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
 from ..sim.worldgen import generate
 from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
+from .pointgoal import Odometry, choose_goal, goal_bounds, goal_features
 
 SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
@@ -87,6 +89,10 @@ class DepthNavEnv(gym.Env):
         if sim not in SIMS:
             raise ValueError(f"sim must be one of {', '.join(SIMS)}, got {sim!r}")
         self.sim = sim
+        self.pointgoal = self.task.kind == "pointgoal"
+        self.goal: tuple[float, float] | None = None
+        self.odometry: Odometry | None = None
+        self.geodesic_m: float | None = None  # pointgoal: the shortest path from the spawn to the goal disk (SPL's l)
         self.client = p.connect(p.DIRECT) if sim == "pybullet" else None  # the fast backend needs no PyBullet
         self.split = split_of(world)  # procedural:<split>, else None
         self.generator = generator or GeneratorConfig()
@@ -105,10 +111,13 @@ class DepthNavEnv(gym.Env):
         else:
             low, high = self.pipeline.bounds
             shape = self.history.shape(self.pipeline.output_shape(self.camera.height, self.camera.width))
-            if obs_cfg.action_planes:  # the frames' bounds, then v / v_max in [0, 1] and w / w_max in [-1, 1]
-                plane = np.ones((1, *shape[1:]), np.float32)
-                low = np.concatenate([np.full(shape, low, np.float32), 0 * plane, -plane])
-                high = np.concatenate([np.full(shape, high, np.float32), plane, plane])
+            low, high = np.full(shape, low, np.float32), np.full(shape, high, np.float32)
+            plane = np.ones((1, *shape[1:]), np.float32)
+            extra = ([(0.0, 1.0), (-1.0, 1.0)] if obs_cfg.action_planes else []) + (  # v / v_max, w / w_max
+                list(zip(*goal_bounds())) if self.pointgoal else [])  # the goal's distance, cos, sin
+            if extra:
+                low = np.concatenate([low] + [lo * plane for lo, _ in extra])
+                high = np.concatenate([high] + [hi * plane for _, hi in extra])
                 shape = low.shape
             self.observation_space = gym.spaces.Box(low, high, shape, np.float32)
         # physical (v, w) for the project's trainer, export and runtime; [-1, 1]^2 for generic RL libraries
@@ -199,6 +208,10 @@ class DepthNavEnv(gym.Env):
         if options and "pose" in options:
             x, y, yaw = options["pose"]
         self.robot.set_pose(Pose(float(x), float(y), float(yaw)))
+        if self.pointgoal:  # drawn after the spawn, so a roam episode's stream is unchanged
+            self.goal = choose_goal(self.task, self.world.goal_points(), self.np_random)
+            self.world.set_goal_point(*self.goal, self.task.goal_radius_m)
+            self.odometry = Odometry(self.task, self.robot.pose, np.random.default_rng(int(self.np_random.integers(2**63))))
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
         self.turn_history[:] = 0.0
@@ -206,6 +219,11 @@ class DepthNavEnv(gym.Env):
         self._reward_maps()
         if self.task.progress_reward > 0:
             self._to_goal = self._distance_to_goal(math.inf)
+        if self.pointgoal:
+            self.geodesic_m = self._distance_to_goal(math.inf)
+            if self.task.goal is not None and not (self.world.is_free(*self.goal, RADIUS_M) and self.geodesic_m < math.inf):
+                raise ConfigError(f"task.goal {list(self.goal)}: not floor the robot can reach in world "
+                                  f"{self.world.spec.name} (from the spawn {[round(x, 2), round(y, 2)]})")
         single, _ = self._observe()
         return self._stack(single, fresh=True), self._info(None, None, {"motion": 0.0, "collision": 0.0})
 
@@ -225,6 +243,8 @@ class DepthNavEnv(gym.Env):
             self.turn_history[-1] = w
         before = self.robot.pose
         hit = self.robot.drive(v, w, self.dt)
+        if self.odometry is not None:
+            self.odometry.update(before, self.robot.pose)
         self.steps += 1
         self.distance += math.hypot(self.robot.pose.x - before.x, self.robot.pose.y - before.y)
         single, too_near = self._observe()
@@ -243,7 +263,8 @@ class DepthNavEnv(gym.Env):
             progress = before_m - self._to_goal if math.isfinite(before_m) and math.isfinite(self._to_goal) else 0.0
             terms["progress"] = self.task.progress_reward * progress
             truncated = truncated or (not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y))
-        if self.task.goal_reward > 0 and not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y):
+        at_goal = not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y)
+        if at_goal and (self.pointgoal or self.task.goal_reward > 0):  # pointgoal episodes end at the goal
             terms["goal"] = self.task.goal_reward
             terminated, truncated = True, False
         if self.task.clearance_penalty > 0 and not collision:
@@ -264,6 +285,8 @@ class DepthNavEnv(gym.Env):
             low, high = np.concatenate([low, [0.0, -1.0]]), np.concatenate([high, [1.0, 1.0]])
         k = len(self.observation.heading_memory_s)
         low, high = np.concatenate([low, -np.ones(k)]), np.concatenate([high, np.ones(k)])
+        if self.pointgoal:
+            low, high = (np.concatenate([a, b]) for a, b in zip((low, high), goal_bounds()))
         return low.astype(np.float32), high.astype(np.float32)
 
     def privileged_obs(self) -> np.ndarray:
@@ -291,7 +314,13 @@ class DepthNavEnv(gym.Env):
             turned = [self.turn_history[len(self.turn_history) - round(t * self.task.control_hz):].sum() * self.dt / math.pi
                       for t in self.observation.heading_memory_s]
             obs = np.concatenate([obs, np.clip(turned, -1.0, 1.0)])
+        if self.pointgoal:
+            obs = np.concatenate([obs, self.goal_features()])
         return obs.astype(np.float32)
+
+    def goal_features(self) -> np.ndarray:
+        """Pointgoal: the goal as the policy observes it, from the drifting odometry (pointgoal.py)."""
+        return goal_features(self.goal, self.odometry.pose, self.observation)
 
     def _observe(self) -> tuple[np.ndarray, bool]:
         if self.observation.kind == "ranges":
@@ -310,17 +339,19 @@ class DepthNavEnv(gym.Env):
 
     def _stack(self, single: np.ndarray, fresh: bool) -> np.ndarray:
         """The policy's observation from this step's single one (history.py); also the teacher's, if kept."""
-        self._obs = self._with_command((self.history.reset if fresh else self.history.push)(single))
+        self._obs = self._with_planes((self.history.reset if fresh else self.history.push)(single))
         if self.privileged:
             priv = self._privileged_single()
             self._privileged = (self.privileged_history.reset if fresh else self.privileged_history.push)(priv)
         return self._obs
 
-    def _with_command(self, stacked: np.ndarray) -> np.ndarray:
-        """A depth stack with the previous command's planes appended, if the observation has them."""
-        if not self.observation.action_planes:
+    def _with_planes(self, stacked: np.ndarray) -> np.ndarray:
+        """A depth stack with the previous command's planes and (pointgoal) the goal's appended, as configured."""
+        if self.observation.kind != "depth":
             return stacked
-        return with_action_planes(stacked, self.last_action, self.task.v_max, self.task.w_max)
+        if self.observation.action_planes:
+            stacked = with_action_planes(stacked, self.last_action, self.task.v_max, self.task.w_max)
+        return with_planes(stacked, self.goal_features()) if self.pointgoal else stacked
 
     def _distance_to_goal(self, fallback: float) -> float:
         """Shortest-path metres to the goal from here (the previous value where the grown map has no path)."""
@@ -346,7 +377,7 @@ class DepthNavEnv(gym.Env):
 
     def _reward_maps(self) -> None:
         """The privileged terms' maps of this episode's obstacle layout (after it is placed or restored)."""
-        if self.task.progress_reward > 0:
+        if self.task.progress_reward > 0 or self.pointgoal:  # pointgoal: also SPL's shortest path from the spawn
             self._goal_distance = self.world.goal_distance(RADIUS_M)
         if self.task.clearance_penalty > 0:
             self._clearance = clearance_map(self.world.occupancy)
@@ -377,7 +408,8 @@ class DepthNavEnv(gym.Env):
     def _info(self, collision: str | None, hit_class: str | None, terms: dict[str, float]) -> dict[str, Any]:
         pose = self.robot.pose
         return {"pose": (pose.x, pose.y, pose.yaw), "distance_m": self.distance, "steps": self.steps,
-                "goal_reached": self.world.in_goal(pose.x, pose.y), "collision": collision,
+                "goal_reached": self.world.in_goal(pose.x, pose.y), "collision": collision, "goal": self.goal,
+                "geodesic_m": self.geodesic_m,
                 "hit_class": hit_class, "reward_terms": terms, "command": tuple(float(a) for a in self.last_action)}
 
     # -- exact resume ---------------------------------------------------------------------------------
@@ -391,7 +423,9 @@ class DepthNavEnv(gym.Env):
                 "world": [self.world_index, self.world_episodes], "camera": self._camera_sample(),
                 "to_goal": getattr(self, "_to_goal", None), "history": self.history.get_state(),
                 "privileged_history": self.privileged_history.get_state(),
-                "turn_history": [float(w) for w in self.turn_history]}
+                "turn_history": [float(w) for w in self.turn_history],
+                "pointgoal": None if not self.pointgoal else {"goal": list(self.goal), "geodesic_m": self.geodesic_m,
+                                                             "odometry": _stringify(self.odometry.get_state())}}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -399,6 +433,12 @@ class DepthNavEnv(gym.Env):
             self._build(generate(self.generator, self.split, self.world_index))
         self.np_random.bit_generator.state = _unstringify(state["rng"])
         self.world.set_poses(state["obstacles"])
+        if state.get("pointgoal"):
+            saved = state["pointgoal"]
+            self.goal, self.geodesic_m = tuple(saved["goal"]), saved["geodesic_m"]
+            self.world.set_goal_point(*self.goal, self.task.goal_radius_m)
+            self.odometry = Odometry(self.task, Pose(*state["pose"]), np.random.default_rng())
+            self.odometry.set_state(_unstringify(saved["odometry"]))
         self.robot.set_pose(Pose(*state["pose"]))
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
@@ -412,7 +452,7 @@ class DepthNavEnv(gym.Env):
             self._randomize_camera(state["camera"])
         if state.get("history"):
             self.history.set_state(state["history"])
-            self._obs = self._with_command(self.history.stacked())
+            self._obs = self._with_planes(self.history.stacked())
         if self.privileged and state.get("privileged_history"):
             self.privileged_history.set_state(state["privileged_history"])
             self._privileged = self.privileged_history.stacked()

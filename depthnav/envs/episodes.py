@@ -8,6 +8,7 @@ Here, below the trainer, because its validation checks drive such episodes; the 
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import asdict, dataclass, field, replace
 from typing import Any, Callable, Protocol
@@ -82,6 +83,9 @@ class EpisodeResult:
     trajectory: list[tuple[float, float]] = field(repr=False, default_factory=list)
     family: str | None = None  # a generated world's layout family (loop, route, rooms, hall); None if hand-written
     world: str | None = None  # the world's name (procedural-<split>-<index> for a generated one)
+    goal: tuple[float, float] | None = None  # pointgoal: the episode's goal point
+    geodesic_m: float | None = None  # pointgoal: shortest path from the spawn to the goal disk on the map
+    spl: float | None = None  # pointgoal: success x geodesic / max(path, geodesic) (Anderson et al. 2018)
 
 
 def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Callable | None = None) -> EpisodeResult:
@@ -110,9 +114,14 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
         if truncated:
             break
     family = env.world.spec.description.split(";")[0] if env.split else None
+    goal = geodesic = spl = None
+    if env.pointgoal:
+        goal, geodesic = env.goal, env.geodesic_m
+        reachable = 0 < geodesic < math.inf
+        spl = float(outcome == "success") * geodesic / max(info["distance_m"], geodesic) if reachable else 0.0
     return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
                          spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family,
-                         env.world.spec.name)
+                         env.world.spec.name, goal, geodesic, spl)
 
 
 def eval_spec(config: RunConfig | None, world: str, time_limit_s: float, sim: str = "pybullet") -> EnvSpec:

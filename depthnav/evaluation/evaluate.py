@@ -72,6 +72,9 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         "mean_path_length_m": float(np.mean([r.path_length_m for r in results])),
         "mean_abs_angular_velocity": float(np.mean([r.mean_abs_w for r in results])),
         "spin_rate": float(np.mean([r.spun for r in results])),
+        # pointgoal: SPL over every episode (a failure counts 0), and the mean shortest path
+        "spl": float(np.mean([r.spl for r in results])) if results and results[0].spl is not None else None,
+        "mean_geodesic_m": float(np.mean([r.geodesic_m for r in results])) if results and results[0].spl is not None else None,
         # generated worlds: outcomes per layout family (where a policy fails)
         "by_family": {f: {o: sum(r.outcome == o for r in results if r.family == f) for o in ("success", "collision", "timeout")}
                       for f in sorted({r.family for r in results if r.family})},

@@ -7,7 +7,8 @@ the CNN's input, the teacher's range vectors are concatenated. Before the episod
 steps, the oldest slots repeat the first observation (as at reset). With K = 1 this is the identity.
 
 `observation.action_planes` appends the previous command as two constant planes after the frames
-(`with_action_planes`): what the policy itself did last, which the camera does not show.
+(`with_action_planes`): what the policy itself did last, which the camera does not show. In pointgoal the goal's
+three features follow as three more planes (`with_planes`).
 
 Used by the env (training, eval) and by the torch-free runtime (deploy.Navigator), so the robot sees
 exactly the stack the policy was trained on.
@@ -68,5 +69,10 @@ def scaled_command(command: np.ndarray, v_max: float, w_max: float) -> np.ndarra
 
 def with_action_planes(frames: np.ndarray, command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
     """The stacked frames (K x H x W) then two constant planes, the previous command's v / v_max and w / w_max."""
-    planes = np.broadcast_to(scaled_command(command, v_max, w_max)[:, None, None], (2, *frames.shape[1:]))
+    return with_planes(frames, scaled_command(command, v_max, w_max))
+
+
+def with_planes(frames: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """The stacked frames (C x H x W) then one constant plane per value (the command's, a pointgoal's goal)."""
+    planes = np.broadcast_to(np.asarray(values, np.float32)[:, None, None], (len(values), *frames.shape[1:]))
     return np.concatenate([frames, planes.astype(frames.dtype)])

@@ -69,6 +69,8 @@ class WorldSpec:
     cell_m: float = 0.25
     wall_height_m: float = 2.0
     obstacles: tuple[ObstacleSpec, ...] = field(default_factory=tuple)
+    # pointgoal episodes: the goal points to draw from (x, y in metres); none: the centres of the G cells
+    goals: tuple[tuple[float, float], ...] = ()
 
     def __post_init__(self) -> None:
         check(0.05 <= self.cell_m <= 2, "cell_m", f"must be in [0.05, 2] m, got {self.cell_m}")
@@ -84,6 +86,10 @@ class WorldSpec:
         for i, ob in enumerate(self.obstacles):
             check(0 <= ob.at[0] <= width and 0 <= ob.at[1] <= height, f"obstacles[{i}].at",
                   f"must lie inside the {width} x {height} m grid, got {list(ob.at)}")
+        for i, (x, y) in enumerate(self.goals):
+            r, c = len(rows) - 1 - int(y // self.cell_m), int(x // self.cell_m)
+            check(0 <= r < len(rows) and 0 <= c < len(rows[0]) and rows[r][c] in FREE_CHARS, f"goals[{i}]",
+                  f"must lie on free floor inside the {width} x {height} m grid, got {[x, y]}")
 
     @property
     def rows(self) -> list[str]:
@@ -193,6 +199,7 @@ class World:
         self.spawn_cells = [(r, c) for r, row in enumerate(self.rows) for c, ch in enumerate(row) if ch == "S"]
         # goal cells indexed [y // cell_m, x // cell_m]: the grid's rows south first, as the maps are
         self.goal_cells = np.array([[ch == "G" for ch in row] for row in self.rows[::-1]], bool)
+        self.goal_point: tuple[float, float, float] | None = None  # pointgoal: (x, y, radius) replaces the G cells
         self.special_surface_bodies = [b for b, s in self.body_surface.items() if s != "normal"]
 
     def _body(self, make: Callable[[], int]) -> int:
@@ -261,14 +268,7 @@ class World:
         h, w = (occ.shape[0] // coarsen) * coarsen, (occ.shape[1] // coarsen) * coarsen
         blocked = occ[:h, :w].reshape(h // coarsen, coarsen, w // coarsen, coarsen).max(axis=(1, 3)) > 0
         res = MAP_RES_M * coarsen
-        # the free cells whose centre is in_goal, in row-major order (a per-cell in_goal call cost ~45 ms a reset)
-        rows = ((np.arange(blocked.shape[0]) + 0.5) * res // self.spec.cell_m).astype(int)
-        cols = ((np.arange(blocked.shape[1]) + 0.5) * res // self.spec.cell_m).astype(int)
-        rr, cc = np.meshgrid(rows, cols, indexing="ij")
-        inside = (rr < self.goal_cells.shape[0]) & (cc < self.goal_cells.shape[1])
-        at_goal = np.zeros(blocked.shape, bool)
-        at_goal[inside] = self.goal_cells[rr[inside], cc[inside]]
-        goal = [tuple(rc) for rc in np.argwhere(at_goal & ~blocked)]
+        goal = [tuple(rc) for rc in np.argwhere(self.goal_mask(res, blocked.shape) & ~blocked)]
         if not goal:
             return np.full(blocked.shape, np.inf, np.float32), res
         costs, _ = MCP_Geometric(np.where(blocked, np.inf, 1.0)).find_costs(goal)
@@ -297,7 +297,36 @@ class World:
                 return x, y, yaw
         raise ConfigError(f"world '{self.spec.name}': no spawn cell is {clearance_m} m clear of obstacles")
 
+    def set_goal_point(self, x: float, y: float, radius_m: float) -> None:
+        """Pointgoal: the goal region becomes the disk of radius_m round (x, y) for in_goal, goal_distance, the
+        planner and the expert."""
+        self.goal_point = (float(x), float(y), float(radius_m))
+
+    def goal_points(self) -> list[tuple[float, float]]:
+        """Where a pointgoal episode's goal may be: the spec's goals, else the centres of the G cells."""
+        if self.spec.goals:
+            return [tuple(g) for g in self.spec.goals]
+        rows, cols = np.nonzero(self.goal_cells)
+        return [((c + 0.5) * self.spec.cell_m, (r + 0.5) * self.spec.cell_m) for r, c in zip(rows, cols)]
+
+    def goal_mask(self, res: float, shape: tuple[int, int]) -> np.ndarray:
+        """The goal region on a map of `res` metre cells (row = y / res): the cells whose centre is in_goal,
+        computed for all cells at once (a per-cell in_goal call cost ~45 ms a reset)."""
+        y = (np.arange(shape[0]) + 0.5) * res
+        x = (np.arange(shape[1]) + 0.5) * res
+        if self.goal_point is not None:
+            gx, gy, radius = self.goal_point
+            return (x[None, :] - gx) ** 2 + (y[:, None] - gy) ** 2 <= radius ** 2
+        rr, cc = np.meshgrid((y // self.spec.cell_m).astype(int), (x // self.spec.cell_m).astype(int), indexing="ij")
+        inside = (rr < self.goal_cells.shape[0]) & (cc < self.goal_cells.shape[1])
+        mask = np.zeros(shape, bool)
+        mask[inside] = self.goal_cells[rr[inside], cc[inside]]
+        return mask
+
     def in_goal(self, x: float, y: float) -> bool:
+        if self.goal_point is not None:
+            gx, gy, radius = self.goal_point
+            return (x - gx) ** 2 + (y - gy) ** 2 <= radius ** 2
         row, col = int(y // self.spec.cell_m), int(x // self.spec.cell_m)
         rows, cols = self.goal_cells.shape
         return 0 <= row < rows and 0 <= col < cols and bool(self.goal_cells[row, col])

@@ -1,0 +1,81 @@
+"""PointGoal (task.kind: pointgoal): each episode has a goal point; the policy observes it in its own frame from
+odometry, as a robot does without a map (Anderson et al. 2018; Habitat's PointNav with GPS+compass replaced by
+drifting wheel odometry).
+
+- The goal: `task.goal` if set (eval --goal X,Y), else one of the world's goal points (its `goals:` list, else the
+  centres of its G cells), drawn from the episode's RNG after the spawn, so every policy meets the same goals. The
+  world's goal region becomes the disk of goal_radius_m round it (World.set_goal_point): success, the planner, the
+  map expert and the progress term all aim there.
+- Odometry: the estimate starts at the true pose (the odometry frame is the episode's start) and integrates each
+  step's true motion with the errors of OdometryConfig: a wheel-scale and a turn-scale error drawn per episode,
+  and a heading random walk growing with the square root of the distance driven. The goal's odometry-frame
+  position is fixed at the start; as the estimate drifts, the observed goal drifts with it, so no figure rests on
+  perfect odometry.
+- The observation: (min(rho / goal_range_m, 1), cos phi, sin phi) of the goal at distance rho and bearing phi
+  (left positive) from the estimated pose (Habitat's encoding, distance scaled).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..config.schema import ObservationConfig, TaskConfig
+from ..sim.robot import Pose
+
+GOAL_FEATURES = 3  # scaled distance, cos and sin of the bearing
+
+
+class Odometry:
+    """The robot's drifting estimate of its own pose."""
+
+    def __init__(self, task: TaskConfig, start: Pose, rng: np.random.Generator):
+        cfg = task.odometry
+        self.rng = rng
+        self.scale = 1.0 + rng.normal(0.0, cfg.scale_std) if cfg.scale_std else 1.0
+        self.turn_scale = 1.0 + rng.normal(0.0, cfg.turn_scale_std) if cfg.turn_scale_std else 1.0
+        self.walk = math.radians(cfg.heading_walk_deg)
+        self.pose = Pose(start.x, start.y, start.yaw)
+
+    def update(self, before: Pose, after: Pose) -> None:
+        """Integrate one step's true motion (before -> after), read with this episode's errors."""
+        dx, dy = after.x - before.x, after.y - before.y
+        turn = math.remainder(after.yaw - before.yaw, math.tau)
+        # the chord of the step's arc, signed by its direction: along the mid heading it is exact for an arc
+        step = math.hypot(dx, dy)
+        forward = math.copysign(step, dx * math.cos(before.yaw + turn / 2) + dy * math.sin(before.yaw + turn / 2))
+        noise = self.rng.normal(0.0, self.walk * math.sqrt(step)) if self.walk and step > 0 else 0.0
+        d, dyaw = forward * self.scale, turn * self.turn_scale + noise
+        mid = self.pose.yaw + dyaw / 2
+        self.pose = Pose(self.pose.x + d * math.cos(mid), self.pose.y + d * math.sin(mid), self.pose.yaw + dyaw)
+
+    def get_state(self) -> dict[str, Any]:
+        return {"pose": [self.pose.x, self.pose.y, self.pose.yaw], "scale": self.scale, "turn_scale": self.turn_scale,
+                "rng": self.rng.bit_generator.state}
+
+    def set_state(self, state: dict[str, Any]) -> None:
+        self.pose = Pose(*state["pose"])
+        self.scale, self.turn_scale = state["scale"], state["turn_scale"]
+        self.rng.bit_generator.state = state["rng"]
+
+
+def choose_goal(task: TaskConfig, points: list[tuple[float, float]], rng: np.random.Generator) -> tuple[float, float]:
+    """The episode's goal: task.goal, else one of the world's goal points."""
+    if task.goal is not None:
+        return float(task.goal[0]), float(task.goal[1])
+    x, y = points[int(rng.integers(len(points)))]
+    return float(x), float(y)
+
+
+def goal_features(goal: tuple[float, float], estimate: Pose, observation: ObservationConfig) -> np.ndarray:
+    """The goal as the policy sees it from the estimated pose: (min(rho / goal_range_m, 1), cos phi, sin phi)."""
+    dx, dy = goal[0] - estimate.x, goal[1] - estimate.y
+    rho = math.hypot(dx, dy)
+    phi = math.atan2(dy, dx) - estimate.yaw
+    return np.array([min(rho / observation.goal_range_m, 1.0), math.cos(phi), math.sin(phi)], np.float32)
+
+
+def goal_bounds() -> tuple[np.ndarray, np.ndarray]:
+    return np.array([0.0, -1.0, -1.0], np.float32), np.ones(GOAL_FEATURES, np.float32)

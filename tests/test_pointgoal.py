@@ -1,0 +1,133 @@
+"""PointGoal: goals from the world, the goal observed from drifting odometry, success within the radius, SPL,
+exact resume, and the CLI's refusals."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+from typer.testing import CliRunner
+
+from depthnav.cli import app
+from depthnav.config.schema import ObservationConfig, OdometryConfig, TaskConfig
+from depthnav.envs.baselines import MapPlanner
+from depthnav.envs.env import DepthNavEnv
+from depthnav.envs.episodes import run_episode
+from depthnav.envs.pointgoal import goal_features
+from depthnav.errors import ConfigError
+
+from conftest import write_world
+
+PERFECT = OdometryConfig(scale_std=0, turn_scale_std=0, heading_walk_deg=0)
+
+
+def pointgoal(world="unseen", **task) -> TaskConfig:
+    return TaskConfig(kind="pointgoal", max_episode_steps=task.pop("max_episode_steps", 2500), **task)
+
+
+@pytest.mark.parametrize("observation", [ObservationConfig(action_planes=True),
+                                         ObservationConfig(kind="ranges", range_encoding="inverse_depth")],
+                         ids=["depth", "ranges"])
+def test_pointgoal_envs_pass_the_env_checker_and_carry_the_goal(observation):
+    env = DepthNavEnv("unseen", task=pointgoal(odometry=PERFECT), observation=observation, sim="fast")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env, skip_render_check=True)
+    obs, info = env.reset(seed=4)
+    pose = env.robot.pose
+    expected = goal_features(info["goal"], pose, observation)  # perfect odometry: the true relative goal
+    gx, gy = info["goal"]
+    assert expected[0] == pytest.approx(min(math.hypot(gx - pose.x, gy - pose.y) / 10.0, 1.0))
+    if observation.kind == "depth":
+        assert obs.shape == (1 + 2 + 3, 27, 64)
+        assert np.allclose(obs[-3:], expected[:, None, None])  # three constant planes after the command's
+    else:
+        assert obs.shape == (33 + 2 + 3,) and np.allclose(obs[-3:], expected)
+    assert env.world.in_goal(gx, gy) and not env.world.in_goal(gx + 0.31, gy)  # the 0.3 m disk
+    env.close()
+
+
+def test_the_goal_comes_from_the_g_cells_the_world_list_or_the_task(tmp_path):
+    env = DepthNavEnv("unseen", task=pointgoal(), sim="fast")
+    goals = {env.reset(seed=s)[1]["goal"] for s in range(12)}
+    cells = set(env.world.goal_points())
+    assert goals <= cells and len(goals) > 3  # drawn per episode from the G cells' centres
+    assert env.reset(seed=5)[1]["goal"] == env.reset(seed=5)[1]["goal"]  # from the episode seed
+    env.close()
+    world = write_world(tmp_path / "room.yaml")
+    world.write_text(world.read_text() + "goals: [[1.6, 0.9], [2.2, 1.1]]\n")
+    env = DepthNavEnv(str(world), task=pointgoal(), sim="fast")
+    assert {env.reset(seed=s)[1]["goal"] for s in range(10)} == {(1.6, 0.9), (2.2, 1.1)}
+    env.close()
+    env = DepthNavEnv(str(world), task=pointgoal(goal=(2.0, 1.0)), sim="fast")
+    assert env.reset(seed=1)[1]["goal"] == (2.0, 1.0)
+    env.close()
+    env = DepthNavEnv(str(world), task=pointgoal(goal=(0.1, 0.1)), sim="fast")  # inside the wall
+    with pytest.raises(ConfigError, match=r"task.goal \[0.1, 0.1\]: not floor the robot can reach"):
+        env.reset(seed=1)
+    env.close()
+
+
+def test_the_map_planner_reaches_the_goal_and_spl_counts_the_path():
+    env = DepthNavEnv("unseen", task=pointgoal(), sim="fast")
+    results = [run_episode(env, MapPlanner(env.task), s) for s in range(3)]
+    for r in results:
+        assert r.outcome == "success" and r.geodesic_m > 5
+        assert r.spl == pytest.approx(r.geodesic_m / max(r.path_length_m, r.geodesic_m))
+        assert 0.8 < r.spl <= 1.0  # the planner keeps off the walls, so it drives a little more than the shortest path
+        assert math.hypot(r.trajectory[-1][0] - r.goal[0], r.trajectory[-1][1] - r.goal[1]) <= 0.3  # ends there
+    env.close()
+    env = DepthNavEnv("unseen", task=pointgoal(max_episode_steps=20), sim="fast")
+    assert run_episode(env, MapPlanner(env.task), 0).spl == 0.0  # a timeout scores nothing
+    env.close()
+
+
+def test_odometry_drifts_about_one_to_two_percent_of_the_distance():
+    env = DepthNavEnv("unseen", task=pointgoal(), sim="fast")
+    ratios = []
+    for s in range(12):
+        r = run_episode(env, MapPlanner(env.task), s)
+        est = env.odometry.pose
+        ratios.append(math.hypot(est.x - env.robot.pose.x, est.y - env.robot.pose.y) / r.path_length_m)
+    assert 0.003 < float(np.mean(ratios)) < 0.03, ratios
+    env.close()
+    env = DepthNavEnv("unseen", task=pointgoal(odometry=PERFECT), sim="fast")
+    run_episode(env, MapPlanner(env.task), 0)
+    est, true = env.odometry.pose, env.robot.pose
+    assert math.hypot(est.x - true.x, est.y - true.y) < 1e-6 and abs(math.remainder(est.yaw - true.yaw, math.tau)) < 1e-6
+    env.close()
+
+
+def test_a_pointgoal_env_resumes_exactly():
+    task = pointgoal()
+    a = DepthNavEnv("procedural:train", task=task, sim="fast", observation=ObservationConfig(action_planes=True))
+    a.reset(seed=7)
+    rng = np.random.default_rng(0)
+    actions = [np.array([0.2, w]) for w in rng.uniform(-0.5, 0.5, 60)]
+    for act in actions[:30]:
+        a.step(act)
+    state = a.get_state()
+    b = DepthNavEnv("procedural:train", task=task, sim="fast", observation=ObservationConfig(action_planes=True))
+    b.reset(seed=99)
+    b.set_state(state)
+    for act in actions[30:]:
+        oa, ra, *_ = a.step(act)
+        ob, rb, *_ = b.step(act)
+        assert np.array_equal(oa, ob) and ra == rb
+    assert a.goal == b.goal and a.odometry.pose == b.odometry.pose
+    a.close()
+    b.close()
+
+
+def test_eval_refuses_a_roam_policy_for_pointgoal_and_a_bad_goal():
+    runner = CliRunner()
+    result = runner.invoke(app, ["eval", "--world", "unseen", "--task", "pointgoal", "--episodes", "1"])
+    assert result.exit_code == 2 and "was trained for roam, its input has no goal" in result.output
+    result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--goal", "5,x", "--episodes", "1"])
+    assert result.exit_code == 2 and "expected X,Y in metres" in result.output
+    result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--task", "pointgoal", "--episodes", "2",
+                                 "--sim", "fast", "--time-limit", "300"])
+    assert result.exit_code == 0 and "SPL" in result.output, result.output
