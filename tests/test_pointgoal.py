@@ -131,3 +131,55 @@ def test_eval_refuses_a_roam_policy_for_pointgoal_and_a_bad_goal():
     result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--task", "pointgoal", "--episodes", "2",
                                  "--sim", "fast", "--time-limit", "300"])
     assert result.exit_code == 0 and "SPL" in result.output, result.output
+
+
+def test_goal_splits_hold_the_pointgoal_families_and_the_roam_splits_stay_as_they_were():
+    import hashlib
+
+    from depthnav.config.schema import GOAL_FAMILIES, GeneratorConfig
+    from depthnav.sim.worldgen import generate
+
+    specs = [generate(GeneratorConfig(), "goal-validation", i) for i in range(40)]
+    assert {s.description.split(";")[0] for s in specs} == set(GOAL_FAMILIES)
+    assert all(s.open_floor and "S" not in s.grid and "G" not in s.grid for s in specs)
+    assert generate(GeneratorConfig(), "goal-validation", 3) == specs[3]  # seeded
+    assert generate(GeneratorConfig(), "goal-test", 3).grid != specs[3].grid  # a stream of its own
+    digest = hashlib.sha256()  # the first 10 roam validation worlds, as before the pointgoal splits existed
+    for i in range(10):
+        s = generate(GeneratorConfig(), "validation", i)
+        digest.update(repr((s.name, s.grid, s.description, s.obstacles)).encode())
+    assert digest.hexdigest() == "7738e9a6791a2645bc15ab4b2bd7c2798db7b5f984d9051348d4446192c01e6d"
+
+
+def test_goals_are_drawn_at_a_shortest_path_distance_in_range():
+    env = DepthNavEnv("procedural:goal-validation", task=pointgoal(goal_geodesic_m=(3.0, 6.0)), sim="fast")
+    lengths = [env.reset(seed=s)[1]["geodesic_m"] for s in range(15)]
+    assert all(3.0 - 0.35 <= d <= 6.0 for d in lengths), lengths  # to the 0.3 m disk, not its centre
+    env.close()
+
+
+def test_pick_and_stage_gates_refuse_the_pointgoal_test_split(tmp_path):
+    from depthnav.config.schema import load_run_config
+    from depthnav.evaluation.pick import check_pick_world
+
+    with pytest.raises(ConfigError, match="held-out"):
+        check_pick_world("procedural:goal-test")
+    check_pick_world("procedural:goal-validation")
+    path = tmp_path / "c.yaml"
+    path.write_text("stages:\n  - {name: s, world: maze, max_steps: 10,\n"
+                    "     target: {metric: validation_success, threshold: 0.5, world: 'procedural:goal-test'}}\n")
+    with pytest.raises(ConfigError, match="validation split only"):
+        load_run_config(path)
+
+
+def test_bug2_reaches_a_goal_across_an_open_room_from_odometry_alone(tmp_path):
+    from depthnav.envs.baselines import Bug2
+
+    world = write_world(tmp_path / "room.yaml")
+    env = DepthNavEnv(str(world), task=pointgoal(goal=(2.4, 1.0), max_episode_steps=400), sim="fast")
+    bug = Bug2(env.camera_config, env.preprocess_config, env.task)
+    results = [run_episode(env, bug, s) for s in range(3)]
+    assert all(r.outcome == "success" and r.spl > 0.5 for r in results), results
+    env.close()
+    result = CliRunner().invoke(app, ["eval", "--world", "maze", "--policy", "bug2", "--episodes", "1"])
+    assert result.exit_code == 2 and "needs --task pointgoal" in result.output

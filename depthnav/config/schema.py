@@ -16,6 +16,7 @@ from .strictyaml import check, load_with_overrides
 from .world_names import check_world
 
 FAMILIES = ("loop", "route", "rooms", "hall")  # procedural world layouts (worldgen.py)
+GOAL_FAMILIES = ("branches", "aisles", "rooms", "hall", "loop")  # pointgoal world layouts (worldgen_goal.py)
 V_MAX = 0.22  # TurtleBot3 Burger limits (m/s, rad/s): the robot cannot go beyond these
 W_MAX = 0.5
 
@@ -151,6 +152,9 @@ class TaskConfig:
     kind: Literal["roam", "pointgoal"] = "roam"
     goal_radius_m: float = 0.3
     goal: Optional[tuple[float, float]] = None  # pointgoal: this goal point (x, y in metres) in every episode
+    # pointgoal: goals are drawn among the world's goal points whose shortest path from the spawn is this long
+    # (any reachable one if none is)
+    goal_geodesic_m: tuple[float, float] = (1.0, 100.0)
     odometry: OdometryConfig = field(default_factory=OdometryConfig)
 
     collision_penalty: float = -100.0
@@ -202,6 +206,8 @@ class TaskConfig:
         check(self.step_penalty >= 0, "step_penalty", f"must be >= 0, got {self.step_penalty}")
         check(0.05 <= self.goal_radius_m <= 2, "goal_radius_m", f"must be in [0.05, 2] m, got {self.goal_radius_m}")
         check(self.goal is None or self.kind == "pointgoal", "goal", "is a pointgoal setting (task.kind: pointgoal)")
+        lo, hi = self.goal_geodesic_m
+        check(0 <= lo <= hi, "goal_geodesic_m", f"must be [lo, hi] metres with 0 <= lo <= hi, got {[lo, hi]}")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")
         check(self.goal_reward >= 0, "goal_reward", f"must be >= 0, got {self.goal_reward}")
         check(self.action_latency_steps in (0, 1), "action_latency_steps", f"must be 0 or 1, got {self.action_latency_steps}")
@@ -352,8 +358,9 @@ class TargetConfig:
     def __post_init__(self) -> None:
         check(self.window >= 1, "window", f"must be >= 1, got {self.window}")
         check(self.episodes >= 1 and self.every_updates >= 1, "episodes", "episodes and every_updates must be >= 1")
-        check(not self.world.startswith("procedural:") or self.world == "procedural:validation", "world",
-              f"a stage may be gated on the validation split only (procedural:validation), got '{self.world}'")
+        check(not self.world.startswith("procedural:") or self.world in ("procedural:validation", "procedural:goal-validation"),
+              "world", f"a stage may be gated on a validation split only (procedural:validation or "
+                       f"procedural:goal-validation), got '{self.world}'")
 
 
 @dataclass(frozen=True)
@@ -361,6 +368,7 @@ class GeneratorConfig:
     """Parameters of the procedural world generator (worldgen.py), a curriculum stage's `generator:` key."""
 
     families: tuple[str, ...] = FAMILIES
+    goal_families: tuple[str, ...] = GOAL_FAMILIES  # the procedural:goal-* splits'
     width_m: tuple[float, float] = (0.8, 2.4)
     narrow_prob: float = 0.3
     narrow_width_m: tuple[float, float] = (0.6, 0.8)
@@ -382,6 +390,9 @@ class GeneratorConfig:
         check(len(self.families) >= 1, "families", f"needs at least one of {', '.join(FAMILIES)}")
         bad = [f for f in self.families if f not in FAMILIES]
         check(not bad, "families", f"unknown {bad} (known: {', '.join(FAMILIES)})")
+        bad = [f for f in self.goal_families if f not in GOAL_FAMILIES]
+        check(len(self.goal_families) >= 1 and not bad, "goal_families",
+              f"needs one or more of {', '.join(GOAL_FAMILIES)}, got {list(self.goal_families)}")
         for name, lo_min, hi_max in (("width_m", 0.6, 4.0), ("narrow_width_m", 0.6, 1.2), ("size_m", 4.0, 30.0)):
             lo, hi = getattr(self, name)
             check(lo_min <= lo <= hi <= hi_max, name, f"must be [lo, hi] with {lo_min} <= lo <= hi <= {hi_max}, got {[lo, hi]}")

@@ -10,7 +10,8 @@ from ..data import data_dir
 from ..errors import ConfigError, not_a_file
 
 WORLDS_DIR = data_dir("worlds")
-SPLITS = {"train": 0, "validation": 1, "test": 2}  # the generator's stream id of each split
+# the generator's stream id of each split: the roam splits, and the pointgoal splits (worldgen_goal.py) of their own
+SPLITS = {"train": 0, "validation": 1, "test": 2, "goal-train": 3, "goal-validation": 4, "goal-test": 5}
 PREFIX = "procedural:"
 
 
@@ -22,6 +23,20 @@ def split_of(world: str) -> str | None:
     if split not in SPLITS:
         raise ConfigError(f"no world named '{world}' (procedural splits: {', '.join(PREFIX + s for s in SPLITS)})")
     return split
+
+
+def is_training(split: str | None) -> bool:
+    """A training split (roam or pointgoal): a new world every few episodes, hard worlds mined there."""
+    return split in ("train", "goal-train")
+
+
+def is_held_out(world: str) -> bool:
+    """The unseen world and the test splits: evaluated, never picked, gated or tuned on."""
+    return world == "unseen" or split_of(world) in ("test", "goal-test")
+
+
+def is_pointgoal_split(split: str | None) -> bool:
+    return bool(split) and split.startswith("goal-")
 
 
 def resolve_world(name_or_path: str | Path) -> Path:

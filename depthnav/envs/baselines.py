@@ -9,6 +9,7 @@
   passing near walls, then pure pursuit along the path.
 - GoalFieldExpert: the same map and cost as a cost-to-go field, so it answers from any pose (DAgger's
   expert, `teacher: expert`); not a baseline for the table.
+- Bug2 (pointgoal): the classic mapless goal-reacher on the depth frame and the drifting odometry.
 """
 
 from __future__ import annotations
@@ -241,3 +242,54 @@ def plan(world: World, start: tuple[float, float], inflate_m: float) -> np.ndarr
         cells.append(parent[cells[-1]])
     cells.reverse()
     return (np.array(cells, np.float64)[:, ::-1] + 0.5) * MAP_RES_M  # (x, y) in metres
+
+
+class Bug2:
+    """The classic mapless goal-reacher (Lumelsky & Stepanov 1987) on what a depth student has: the preprocessed
+    frame and the odometry estimate (never the map or the true pose). Head for the goal; when the way ahead is shut,
+    follow the obstacle's boundary keeping it on the right (from the frame's column sectors, as the reactive
+    controller reads them) until the start-goal line is met again nearer the goal with the way to it open."""
+
+    name = "bug2"
+
+    def __init__(self, camera: CameraConfig, preprocess: PreprocessConfig, task: TaskConfig, sectors: int = 7,
+                 hit_m: float = 0.7, keep_m: float = 0.6):  # chosen on goal-validation episodes 0-19 (60%)
+        self.reactive = ReactiveController(camera, preprocess, task, sectors)
+        self.task, self.hit_m, self.keep_m = task, hit_m, keep_m
+
+    def reset(self, env) -> None:
+        self.start, self.goal_of_line = (env.odometry.pose.x, env.odometry.pose.y), env.goal
+        self.following, self.hit_distance = False, math.inf
+
+    def _clearance(self, obs: np.ndarray) -> np.ndarray:
+        r = self.reactive
+        depth = frame_depth(obs[0], r.params)
+        near = np.where((depth < FLOOR_FRACTION * r.floor_depth) & (depth > 0), depth, np.inf)
+        return np.minimum([np.min(s) for s in np.array_split(near, r.sectors, axis=1)], 4.0)
+
+    def act(self, obs: np.ndarray, env) -> np.ndarray:
+        pose, goal, task = env.odometry.pose, env.goal, self.task
+        clearance = self._clearance(obs)
+        mid = len(clearance) // 2
+        ahead, right = clearance[mid - 1 : mid + 2].min(), clearance[mid + 1 :].min()
+        to_goal = math.hypot(goal[0] - pose.x, goal[1] - pose.y)
+        bearing = math.remainder(math.atan2(goal[1] - pose.y, goal[0] - pose.x) - pose.yaw, math.tau)
+        if self.following and self._on_m_line(pose) and to_goal < self.hit_distance - 0.3 and (
+                abs(bearing) > 0.8 or ahead > self.hit_m + 0.3):
+            self.following = False
+        if not self.following and ahead < min(self.hit_m, to_goal) and abs(bearing) < 0.8:  # an obstacle before the goal
+            self.following, self.hit_distance = True, to_goal
+        if not self.following:
+            return pursue(pose, goal, task)
+        if ahead < self.hit_m or clearance.min() < 0.3:  # shut ahead: turn left, away from the boundary
+            return np.array([0.0, task.w_max], np.float32)
+        # keep the boundary keep_m off on the right; where it falls away, bend right to wrap round it
+        w = float(np.clip(1.5 * (self.keep_m - min(right, 1.5)), -1.0, 1.0)) * task.w_max
+        return np.array([task.v_max * float(np.clip((ahead - 0.4) / 1.0, 0.3, 1.0)), w], np.float32)
+
+    def _on_m_line(self, pose, tolerance_m: float = 0.2) -> bool:
+        (sx, sy), (gx, gy) = self.start, self.goal_of_line
+        length = math.hypot(gx - sx, gy - sy)
+        if length < 1e-6:
+            return True
+        return abs((gx - sx) * (sy - pose.y) - (sx - pose.x) * (gy - sy)) / length < tolerance_m

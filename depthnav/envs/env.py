@@ -35,7 +35,7 @@ import gymnasium as gym
 import numpy as np
 
 from ..config.schema import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
-from ..config.world_names import split_of
+from ..config.world_names import is_training, split_of
 from ..errors import ConfigError
 from ..runtime.history import History, scaled_command, with_action_planes, with_planes
 from ..runtime.preprocess import Pipeline, PipelineParams
@@ -184,12 +184,13 @@ class DepthNavEnv(gym.Env):
             return
         if seed is not None:
             self.world_episodes = 0  # a seeded reset decides the world itself
-        if self.split != "train" and seed is not None:
+        training = is_training(self.split)
+        if not training and seed is not None:
             index = int(seed)
-        elif self.split == "train" and self.world_episodes % self.generator.every_episodes != 0:
+        elif training and self.world_episodes % self.generator.every_episodes != 0:
             self.world_episodes += 1
             return
-        elif self.split == "train" and self.generator.replay_prob > 0 and self.np_random.random() < self.generator.replay_prob:
+        elif training and self.generator.replay_prob > 0 and self.np_random.random() < self.generator.replay_prob:
             index = int(self.generator.replay_worlds[self.np_random.integers(len(self.generator.replay_worlds))])
         else:
             index = int(self.np_random.integers(2**31))
@@ -209,7 +210,8 @@ class DepthNavEnv(gym.Env):
             x, y, yaw = options["pose"]
         self.robot.set_pose(Pose(float(x), float(y), float(yaw)))
         if self.pointgoal:  # drawn after the spawn, so a roam episode's stream is unchanged
-            self.goal = choose_goal(self.task, self.world.goal_points(), self.np_random)
+            from_spawn = self.world.distance_from(x, y, RADIUS_M) if self.task.goal is None else None
+            self.goal = choose_goal(self.task, self.world.goal_points(), from_spawn, self.np_random)
             self.world.set_goal_point(*self.goal, self.task.goal_radius_m)
             self.odometry = Odometry(self.task, self.robot.pose, np.random.default_rng(int(self.np_random.integers(2**63))))
         self.steps, self.distance = 0, 0.0

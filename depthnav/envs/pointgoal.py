@@ -61,12 +61,24 @@ class Odometry:
         self.rng.bit_generator.state = state["rng"]
 
 
-def choose_goal(task: TaskConfig, points: list[tuple[float, float]], rng: np.random.Generator) -> tuple[float, float]:
-    """The episode's goal: task.goal, else one of the world's goal points."""
+def choose_goal(task: TaskConfig, points: list[tuple[float, float]], from_spawn: tuple[np.ndarray, float],
+                rng: np.random.Generator) -> tuple[float, float]:
+    """The episode's goal: task.goal, else one of the world's goal points whose shortest path from the spawn
+    (from_spawn: World.distance_from's field and cell size) is in task.goal_geodesic_m; any reachable one if none
+    is, any at all if none is reachable (the episode then times out)."""
     if task.goal is not None:
         return float(task.goal[0]), float(task.goal[1])
-    x, y = points[int(rng.integers(len(points)))]
-    return float(x), float(y)
+    field, res = from_spawn
+    pts = np.asarray(points, np.float64)
+    rows = np.clip((pts[:, 1] / res).astype(int), 0, field.shape[0] - 1)
+    cols = np.clip((pts[:, 0] / res).astype(int), 0, field.shape[1] - 1)
+    d = field[rows, cols]
+    lo, hi = task.goal_geodesic_m
+    for keep in ((d >= lo) & (d <= hi), np.isfinite(d), np.ones(len(pts), bool)):
+        if keep.any():
+            x, y = pts[np.flatnonzero(keep)[int(rng.integers(keep.sum()))]]
+            return float(x), float(y)
+    raise ValueError("a world without goal points")
 
 
 def goal_features(goal: tuple[float, float], estimate: Pose, observation: ObservationConfig) -> np.ndarray:

@@ -93,7 +93,7 @@ def override(config: RunConfig | None, items: list[str]) -> RunConfig:
 def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = False,
                     config: RunConfig | None = None) -> Controller:
     """A controller of `kind`; a learned one gets the safety stop its (possibly overridden) config asks for."""
-    from ..envs.baselines import GoalFieldExpert, MapPlanner, ReactiveController
+    from ..envs.baselines import Bug2, GoalFieldExpert, MapPlanner, ReactiveController
 
     if kind == "learned":
         return controller_for(policy, config, stochastic) if config else LearnedController(policy, stochastic)
@@ -101,6 +101,8 @@ def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = Fa
         return ReactiveController(spec.camera, spec.preprocess, spec.task)
     if kind == "expert":
         return GoalFieldExpert(spec.task)
+    if kind == "bug2":
+        return Bug2(spec.camera, spec.preprocess, spec.task)
     return MapPlanner(spec.task)
 
 

@@ -18,15 +18,14 @@ from ..errors import ConfigError
 from ..rl import checkpoint as ckpt
 from ..files import atomic_write
 from ..rl.checkpoint import load_policy
-from ..config.world_names import check_world, split_of
+from ..config.world_names import check_world, is_held_out
 from .evaluate import controller_for, eval_spec, evaluate, results_json, summarize
 
-HELD_OUT = ("unseen", "procedural:test")
 
 
 def check_pick_world(world: str) -> None:
     """A training or validation world; a held-out one is a ConfigError."""
-    if world in HELD_OUT or split_of(world) == "test":
+    if is_held_out(world):
         raise ConfigError(f"--world {world}: held-out worlds are evaluated, never picked on; "
                           "use procedural:validation (or a training world)")
     check_world(world)

@@ -71,6 +71,8 @@ class WorldSpec:
     obstacles: tuple[ObstacleSpec, ...] = field(default_factory=tuple)
     # pointgoal episodes: the goal points to draw from (x, y in metres); none: the centres of the G cells
     goals: tuple[tuple[float, float], ...] = ()
+    # a pointgoal world (worldgen_goal.py): every free cell is spawn and goal floor, so the grid needs no S or G
+    open_floor: bool = False
 
     def __post_init__(self) -> None:
         check(0.05 <= self.cell_m <= 2, "cell_m", f"must be in [0.05, 2] m, got {self.cell_m}")
@@ -80,8 +82,8 @@ class WorldSpec:
         check(len({len(r) for r in rows}) == 1, "grid", "all rows must have the same length")
         bad = set("".join(rows)) - set(GRID_CHARS) - FREE_CHARS
         check(not bad, "grid", f"unknown characters {sorted(bad)} (known: # D R . S G)")
-        check("S" in self.grid, "grid", "needs at least one spawn cell 'S'")
-        check("G" in self.grid, "grid", "needs at least one goal cell 'G'")
+        check(self.open_floor or "S" in self.grid, "grid", "needs at least one spawn cell 'S'")
+        check(self.open_floor or "G" in self.grid, "grid", "needs at least one goal cell 'G'")
         width, height = self.size_m
         for i, ob in enumerate(self.obstacles):
             check(0 <= ob.at[0] <= width and 0 <= ob.at[1] <= height, f"obstacles[{i}].at",
@@ -196,9 +198,11 @@ class World:
         self.poses: list[tuple[float, float, float]] = []
         self.static_map = wall_map(self.rows, spec.cell_m)
         self.place_obstacles(None)
-        self.spawn_cells = [(r, c) for r, row in enumerate(self.rows) for c, ch in enumerate(row) if ch == "S"]
+        spawn = FREE_CHARS if spec.open_floor else {"S"}
+        self.spawn_cells = [(r, c) for r, row in enumerate(self.rows) for c, ch in enumerate(row) if ch in spawn]
         # goal cells indexed [y // cell_m, x // cell_m]: the grid's rows south first, as the maps are
-        self.goal_cells = np.array([[ch == "G" for ch in row] for row in self.rows[::-1]], bool)
+        goal = FREE_CHARS if spec.open_floor else {"G"}
+        self.goal_cells = np.array([[ch in goal for ch in row] for row in self.rows[::-1]], bool)
         self.goal_point: tuple[float, float, float] | None = None  # pointgoal: (x, y, radius) replaces the G cells
         self.special_surface_bodies = [b for b, s in self.body_surface.items() if s != "normal"]
 
@@ -262,13 +266,26 @@ class World:
     def goal_distance(self, inflate_m: float, coarsen: int = 2) -> tuple[np.ndarray, float]:
         """Shortest-path distance (m) to the goal region over the map grown by inflate_m, on a grid `coarsen`
         times coarser than the map (inf where unreachable); returns the grid and its cell size."""
+        return self.distance_field(lambda res, shape: self.goal_mask(res, shape), inflate_m, coarsen)
+
+    def distance_from(self, x: float, y: float, inflate_m: float, coarsen: int = 2) -> tuple[np.ndarray, float]:
+        """Shortest-path distance (m) from the point (x, y), as goal_distance measures it."""
+        def at(res: float, shape: tuple[int, int]) -> np.ndarray:
+            mask = np.zeros(shape, bool)
+            mask[min(int(y / res), shape[0] - 1), min(int(x / res), shape[1] - 1)] = True
+            return mask
+
+        return self.distance_field(at, inflate_m, coarsen)
+
+    def distance_field(self, targets, inflate_m: float, coarsen: int) -> tuple[np.ndarray, float]:
+        """Shortest-path distance to the cells targets(res, shape) marks, over the grown map made coarser."""
         from skimage.graph import MCP_Geometric
 
         occ = self.occupancy_map(inflate_m)
         h, w = (occ.shape[0] // coarsen) * coarsen, (occ.shape[1] // coarsen) * coarsen
         blocked = occ[:h, :w].reshape(h // coarsen, coarsen, w // coarsen, coarsen).max(axis=(1, 3)) > 0
         res = MAP_RES_M * coarsen
-        goal = [tuple(rc) for rc in np.argwhere(self.goal_mask(res, blocked.shape) & ~blocked)]
+        goal = [tuple(rc) for rc in np.argwhere(targets(res, blocked.shape) & ~blocked)]
         if not goal:
             return np.full(blocked.shape, np.inf, np.float32), res
         costs, _ = MCP_Geometric(np.where(blocked, np.inf, 1.0)).find_costs(goal)
