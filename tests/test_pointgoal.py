@@ -183,3 +183,51 @@ def test_bug2_reaches_a_goal_across_an_open_room_from_odometry_alone(tmp_path):
     env.close()
     result = CliRunner().invoke(app, ["eval", "--world", "maze", "--policy", "bug2", "--episodes", "1"])
     assert result.exit_code == 2 and "needs --task pointgoal" in result.output
+
+
+def test_a_pointgoal_export_carries_the_goal_and_the_navigator_takes_it(tmp_path):
+    import torch
+
+    from depthnav.config.schema import RunConfig, StageConfig
+    from depthnav.errors import FrameError
+    from depthnav.rl import checkpoint as ckpt
+    from depthnav.rl.export import export
+    from depthnav.rl.policy import ActorCritic
+    from depthnav.runtime.deploy import Navigator, replay
+
+    config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=pointgoal(),
+                       observation=ObservationConfig(action_planes=True))
+    torch.manual_seed(0)
+    policy = ActorCritic(config.network, (1 + 2 + 3, 27, 64), 0.22, 0.5)
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(policy, config))
+    contract = export(tmp_path / "p.pt", tmp_path / "out", world="unseen", frames=8, int8=False)
+    assert contract["goal"]["range_m"] == 10.0 and contract["goal"]["frame"].startswith("robot: x forward, y left")
+    assert contract["parity"]["passed"]  # ONNX against torch on the Navigator's own observations, goals included
+    recorded = np.load(tmp_path / "out" / "frames.npz")
+    assert recorded["goals"].shape == (8, 2)
+    nav = Navigator.from_export(tmp_path / "out")
+    with pytest.raises(FrameError, match="needs the goal"):
+        nav.act(recorded["frames"][0])
+    nav.act(recorded["frames"][0], (3.0, 4.0))
+    assert np.allclose(nav.last_observation[0, -3:, 0, 0], [0.5, 0.6, 0.8])  # 5 m of 10, bearing atan2(4, 3)
+    actions, _ = replay(tmp_path / "out", tmp_path / "out" / "frames.npz")
+    assert actions.shape == (8, 2)
+    np.savez(tmp_path / "bare.npz", frames=recorded["frames"])
+    from depthnav.errors import RunDirError
+
+    with pytest.raises(RunDirError, match="expected a 'goals' array"):
+        replay(tmp_path / "out", tmp_path / "bare.npz")
+
+
+def test_the_goal_the_env_observes_is_the_one_a_robot_passes_the_navigator():
+    """The env's goal planes equal runtime.history.goal_features of the goal in the robot frame from odometry."""
+    from depthnav.envs.pointgoal import goal_in_robot_frame
+    from depthnav.runtime.history import goal_features as robot_features
+
+    env = DepthNavEnv("unseen", task=pointgoal(), sim="fast", observation=ObservationConfig(action_planes=True))
+    obs, _ = env.reset(seed=2)
+    for w in (0.3, -0.4, 0.1):
+        obs, *_ = env.step(np.array([0.2, w]))
+    x, y = goal_in_robot_frame(env.goal, env.odometry.pose)
+    assert np.allclose(obs[-3:, 0, 0], robot_features(x, y, 10.0))
+    env.close()

@@ -28,6 +28,7 @@ from .checkpoint import fresh_run_dir, load_policy, sha256
 from ..config.schema import RunConfig
 from ..runtime.deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
 from ..envs.env import pipeline_params
+from ..envs.pointgoal import goal_in_robot_frame
 from ..envs.spec import EnvSpec
 from ..errors import CheckpointError, ParityError, RunDirError
 from .policy import ActorCritic, DeterministicActor
@@ -45,20 +46,24 @@ def prepare_folder(out: Path, force: bool) -> None:
     fresh_run_dir(out, force, "folder is not empty (pass --force to replace the export in it)")
 
 
-def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int, seed: int) -> np.ndarray:
-    """Raw native D455 frames (uint16 mm) from the policy driving in the simulator."""
+def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int, seed: int
+                  ) -> tuple[np.ndarray, np.ndarray | None]:
+    """Raw native D455 frames (uint16 mm) from the policy driving in the simulator; for a pointgoal policy also the
+    goal of each frame in the robot frame (metres, x forward, y left, from the env's odometry estimate)."""
     camera = replace(config.camera, render="native")
     env = EnvSpec(world, camera, config.preprocess, config.task, train=False, observation=config.observation).make()
     obs, _ = env.reset(seed=seed)
-    frames = []
+    frames, goals = [], []
     for _ in range(count):
         frames.append(np.round(env.last_depth * 1000).clip(0, 65535).astype(np.uint16))
+        if env.pointgoal:
+            goals.append(goal_in_robot_frame(env.goal, env.odometry.pose))
         action = policy.act(torch.from_numpy(obs[None]), deterministic=True)[0][0].numpy()
         obs, _, terminated, truncated, _ = env.step(action)
         if terminated or truncated:
             obs, _ = env.reset()
     env.close()
-    return np.stack(frames)
+    return np.stack(frames), (np.array(goals, np.float32) if goals else None)
 
 
 def export_onnx(actor: torch.nn.Module, shape: tuple[int, ...], path: Path) -> None:
@@ -116,6 +121,11 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "history": {"frames": config.observation.history, "stride": config.observation.history_stride},
         # then, if true, two constant planes: the previous command's v / v_max and w / w_max (history.py)
         "action_planes": config.observation.action_planes,
+        # pointgoal: then three constant planes of the goal, which Navigator.act takes in the robot frame
+        "goal": None if config.task.kind != "pointgoal" else {
+            "frame": "robot: x forward, y left, metres (from the robot's odometry)",
+            "features": "min(distance / range_m, 1), cos(bearing), sin(bearing); bearing = atan2(y, x)",
+            "range_m": config.observation.goal_range_m, "success_radius_m": config.task.goal_radius_m},
         # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off. The arc
         # check (horizon_s) keeps the robot's footprint off the obstacles seen
         "safety": {**dataclasses.asdict(config.safety), "footprint_m": [LENGTH_M, WIDTH_M]},
@@ -134,15 +144,15 @@ def export(checkpoint: Path, out: Path, force: bool = False, int8: bool = True,
     prepare_folder(out, force)
     actor = DeterministicActor(policy).eval()
     shape = policy.input_shape
-    raw = record_frames(config, policy, world, frames, seed)
-    np.savez_compressed(out / "frames.npz", frames=raw)
+    raw, goals = record_frames(config, policy, world, frames, seed)
+    np.savez_compressed(out / "frames.npz", frames=raw, **({"goals": goals} if goals is not None else {}))
     export_onnx(actor, shape, out / "policy.onnx")
     contract = build_contract(config, checkpoint, shape, "policy.onnx")
     write_json(out / CONTRACT, contract)
     nav = Navigator.from_export(out)
     observations = []  # the deploy runtime's own preprocessing, with its own previous commands
-    for f in raw:
-        nav.act(f)
+    for i, f in enumerate(raw):
+        nav.act(f, None if goals is None else tuple(goals[i]))
         observations.append(nav.last_observation)
     observations = np.concatenate(observations)
     err = parity(out / "policy.onnx", actor, observations)

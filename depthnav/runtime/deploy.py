@@ -27,7 +27,7 @@ import numpy as np
 import onnxruntime as ort
 
 from ..errors import FrameError, RunDirError, not_a_file
-from .history import History, with_action_planes
+from .history import History, goal_features, with_action_planes, with_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
 from .safety import SafetyStop
 from .safety import build as build_safety
@@ -83,6 +83,7 @@ class Navigator:
         self.low = np.array([0.0, -limits["w_max"]], np.float32)
         self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
         self.action_planes = bool(contract.get("action_planes", False))  # contracts before it: frames only
+        self.goal_range_m = (contract.get("goal") or {}).get("range_m")  # pointgoal: the goal's planes follow
         self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start
         self.last_observation: np.ndarray | None = None
         self.safety = safety_stop(contract, q)
@@ -98,9 +99,12 @@ class Navigator:
         if self.safety:
             self.safety.reset()
 
-    def observe(self, frame: np.ndarray) -> np.ndarray:
-        """Check a raw frame, preprocess it and stack it with the recent ones (and the last command's planes, if
-        the contract has them) into the model's input (1 x C x 27 x 64)."""
+    def observe(self, frame: np.ndarray, goal: tuple[float, float] | None = None) -> np.ndarray:
+        """Check a raw frame, preprocess it and stack it with the recent ones (and the last command's planes, and a
+        pointgoal policy's goal planes, as the contract says) into the model's input (1 x C x 27 x 64)."""
+        if self.goal_range_m is not None and (goal is None or len(goal) != 2 or not np.all(np.isfinite(goal))):
+            raise FrameError(f"this policy heads for a goal: act(frame, goal) needs the goal as (x forward, y left) "
+                             f"metres in the robot frame, got {goal!r}")
         if not isinstance(frame, np.ndarray) or frame.ndim != 2:
             raise FrameError(f"expected a 2-D depth frame (H x W), got shape {getattr(frame, 'shape', None)}")
         if frame.dtype != np.uint16:
@@ -113,13 +117,16 @@ class Navigator:
         stacked = self.history.push(self.pipeline.gray_stages(self.gray[frame])["output"][None].astype(np.float32))
         if self.action_planes:
             stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
+        if self.goal_range_m is not None:
+            stacked = with_planes(stacked, goal_features(float(goal[0]), float(goal[1]), self.goal_range_m))
         return stacked[None]
 
-    def act(self, frame: np.ndarray) -> tuple[float, float]:
-        """(v m/s, w rad/s) for one raw frame; it is also the next frame's previous command. A refused frame
-        (FrameError) gives no command, so the robot stops: the next frame's previous command is zero."""
+    def act(self, frame: np.ndarray, goal: tuple[float, float] | None = None) -> tuple[float, float]:
+        """(v m/s, w rad/s) for one raw frame (and, for a pointgoal policy, the goal in the robot frame: x forward,
+        y left, metres); it is also the next frame's previous command. A refused frame (FrameError) gives no command,
+        so the robot stops: the next frame's previous command is zero."""
         try:
-            self.last_observation = self.observe(frame)
+            self.last_observation = self.observe(frame, goal)
         except FrameError:
             self.command = np.zeros(2, np.float32)
             raise
@@ -157,9 +164,13 @@ def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:
     if frames.ndim != 3 or len(frames) == 0:
         raise RunDirError(f"{frames_file}: 'frames' must be N x H x W with N >= 1, got shape {frames.shape}")
     nav = Navigator.from_export(folder)
+    goals = data["goals"] if "goals" in data else None
+    if nav.goal_range_m is not None and (goals is None or goals.shape != (len(frames), 2)):
+        raise RunDirError(f"{frames_file}: this export heads for a goal: expected a 'goals' array of N x 2 "
+                          "(x forward, y left, metres) beside the frames")
     actions, latency = [], []
-    for frame in frames:
+    for i, frame in enumerate(frames):
         t = time.perf_counter()
-        actions.append(nav.act(frame))
+        actions.append(nav.act(frame, None if nav.goal_range_m is None else tuple(goals[i])))
         latency.append((time.perf_counter() - t) * 1e3)
     return np.array(actions, np.float32), np.array(latency)

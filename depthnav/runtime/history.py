@@ -16,6 +16,7 @@ exactly the stack the policy was trained on.
 
 from __future__ import annotations
 
+import math
 from collections import deque
 
 import numpy as np
@@ -70,6 +71,13 @@ def scaled_command(command: np.ndarray, v_max: float, w_max: float) -> np.ndarra
 def with_action_planes(frames: np.ndarray, command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
     """The stacked frames (K x H x W) then two constant planes, the previous command's v / v_max and w / w_max."""
     return with_planes(frames, scaled_command(command, v_max, w_max))
+
+
+def goal_features(x_forward_m: float, y_left_m: float, range_m: float) -> np.ndarray:
+    """A pointgoal's goal in the robot frame (metres; x forward, y left) as the policy reads it:
+    (min(distance / range_m, 1), cos bearing, sin bearing), Habitat's encoding with the distance scaled."""
+    rho, phi = math.hypot(x_forward_m, y_left_m), math.atan2(y_left_m, x_forward_m)
+    return np.array([min(rho / range_m, 1.0), math.cos(phi), math.sin(phi)], np.float32)
 
 
 def with_planes(frames: np.ndarray, values: np.ndarray) -> np.ndarray:
