@@ -3,7 +3,8 @@
 # pointgoal worlds (procedural:goal-train: dead ends, aisles, one-door rooms, halls, loops). Reward: 50 per metre
 # of shortest-path progress to the goal (privileged), 100 on arrival, -100 on a collision; no wall-following pay.
 # Goals 3-15 m of shortest path from the spawn. Kept: best_validation.pt on 30 goal-validation episodes.
-# Not yet measured: the first run is in progress (docs/history.md).
+# Seed 0 (23 min here): 57.5% of 200 goal-validation episodes, SPL 0.561, timeouts 34% (trapped in loops and
+# one-door rooms); Bug2 43.0% on the same episodes (docs/history.md).
 extends: teacher-wall.yaml
 task:
   kind: pointgoal

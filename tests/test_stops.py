@@ -92,6 +92,16 @@ def update_rows(run_dir: Path) -> int:
     return path.read_text().count("\nupdate,") if path.exists() else 0
 
 
+def distill_file(tmp_path: Path, frames: int, workers: int) -> Path:
+    """A long distillation of a tiny ranges teacher on the fast backend (stopped by the test long before its end)."""
+    teacher = ranges_teacher(tmp_path / "teacher.pt")
+    cfg = tmp_path / "student.yaml"
+    cfg.write_text(f"teacher: {teacher}\nworlds: [maze]\nrounds: 50\nframes_per_round: {frames}\nepochs: 1\n"
+                   f"validation_episodes: 1\nvalidation_time_s: 1\nsim: fast\nworkers: {workers}\n"
+                   "network: {fc1: 32, fc2: 32}\n")
+    return cfg
+
+
 def ranges_teacher(path: Path) -> Path:
     config = RunConfig(stages=(StageConfig(name="s", world="maze", max_steps=1),),
                        observation=ObservationConfig(kind="ranges"), network=NetworkConfig(fc1=32, fc2=32))
@@ -116,10 +126,7 @@ def test_sigterm_ends_train_as_ctrl_c_does(long_curriculum, tmp_path):
 
 
 def test_sigterm_ends_distill_and_eval(tmp_path):
-    teacher = ranges_teacher(tmp_path / "teacher.pt")
-    cfg = tmp_path / "student.yaml"
-    cfg.write_text(f"teacher: {teacher}\nworlds: [maze]\nrounds: 50\nframes_per_round: 300\nepochs: 1\n"
-                   "validation_episodes: 1\nvalidation_time_s: 1\nsim: fast\nworkers: 1\nnetwork: {fc1: 32, fc2: 32}\n")
+    cfg = distill_file(tmp_path, frames=300, workers=1)
     run_dir = tmp_path / "run"
     proc = depthnav("distill", str(cfg), "--run-dir", str(run_dir))
     wait_for(lambda: (run_dir / "latest.pt").exists(), 240, proc)
@@ -169,10 +176,7 @@ def test_a_killed_training_worker_names_it_and_the_resume_command(long_curriculu
 
 
 def test_a_killed_distillation_worker_keeps_the_finished_rounds(tmp_path):
-    teacher = ranges_teacher(tmp_path / "teacher.pt")
-    cfg = tmp_path / "student.yaml"
-    cfg.write_text(f"teacher: {teacher}\nworlds: [maze]\nrounds: 50\nframes_per_round: 3000\nepochs: 1\n"
-                   "validation_episodes: 1\nvalidation_time_s: 1\nsim: fast\nworkers: 2\nnetwork: {fc1: 32, fc2: 32}\n")
+    cfg = distill_file(tmp_path, frames=3000, workers=2)
     run_dir = tmp_path / "run"
     proc = depthnav("distill", str(cfg), "--run-dir", str(run_dir))
     wait_for(lambda: len(children(proc.pid)) == 2, 120, proc)
