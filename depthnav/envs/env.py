@@ -69,7 +69,8 @@ def pipeline_params(camera: CameraConfig, preprocess: PreprocessConfig) -> Pipel
 
 
 class DepthNavEnv(gym.Env):
-    """Depth-only roaming in one world. Each instance owns a PyBullet DIRECT client (none on the fast backend)."""
+    """Depth-only roaming, or pointgoal (task.kind, pointgoal.py), in one world. Each instance owns a PyBullet DIRECT
+    client (none on the fast backend)."""
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
