@@ -40,12 +40,15 @@ class ReactiveController:
     def reset(self, env) -> None:
         self.turn = 0.0
 
-    def act(self, obs: np.ndarray, env=None) -> np.ndarray:
+    def clearance(self, obs: np.ndarray) -> np.ndarray:
+        """Metres to the nearest obstacle pixel in each column sector of the newest frame (left to right, 4 m cap)."""
         depth = frame_depth(obs[0], self.params)
         obstacle = (depth < FLOOR_FRACTION * self.floor_depth) & (depth > 0)
         near = np.where(obstacle, depth, np.inf)
-        clearance = np.array([np.min(s) for s in np.array_split(near, self.sectors, axis=1)])
-        clearance = np.minimum(clearance, 4.0)
+        return np.minimum([np.min(s) for s in np.array_split(near, self.sectors, axis=1)], 4.0)
+
+    def act(self, obs: np.ndarray, env=None) -> np.ndarray:
+        clearance = self.clearance(obs)
         mid = self.sectors // 2
         ahead = clearance[mid - 1 : mid + 2].min()
         v_max, w_max = self.task.v_max, self.task.w_max
@@ -261,15 +264,9 @@ class Bug2:
         self.start, self.goal_of_line = (env.odometry.pose.x, env.odometry.pose.y), env.goal
         self.following, self.hit_distance = False, math.inf
 
-    def _clearance(self, obs: np.ndarray) -> np.ndarray:
-        r = self.reactive
-        depth = frame_depth(obs[0], r.params)
-        near = np.where((depth < FLOOR_FRACTION * r.floor_depth) & (depth > 0), depth, np.inf)
-        return np.minimum([np.min(s) for s in np.array_split(near, r.sectors, axis=1)], 4.0)
-
     def act(self, obs: np.ndarray, env) -> np.ndarray:
         pose, goal, task = env.odometry.pose, env.goal, self.task
-        clearance = self._clearance(obs)
+        clearance = self.reactive.clearance(obs)
         mid = len(clearance) // 2
         ahead, right = clearance[mid - 1 : mid + 2].min(), clearance[mid + 1 :].min()
         to_goal = math.hypot(goal[0] - pose.x, goal[1] - pose.y)
