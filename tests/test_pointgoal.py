@@ -122,15 +122,16 @@ def test_a_pointgoal_env_resumes_exactly():
     b.close()
 
 
-def test_eval_refuses_a_roam_policy_for_pointgoal_and_a_bad_goal():
+def test_eval_refuses_a_roam_policy_for_pointgoal_and_a_bad_goal(tmp_path):
     runner = CliRunner()
     result = runner.invoke(app, ["eval", "--world", "unseen", "--task", "pointgoal", "--episodes", "1"])
     assert result.exit_code == 2 and "was trained for roam, its input has no goal" in result.output
     result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--goal", "5,x", "--episodes", "1"])
     assert result.exit_code == 2 and "expected X,Y in metres" in result.output
     result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--task", "pointgoal", "--episodes", "2",
-                                 "--sim", "fast", "--time-limit", "300"])
+                                 "--sim", "fast", "--time-limit", "300", "--plot", str(tmp_path / "goals.png")])
     assert result.exit_code == 0 and "SPL" in result.output, result.output
+    assert (tmp_path / "goals.png").read_bytes()[:4] == b"\x89PNG"  # paths with their goals drawn
 
 
 def test_goal_splits_hold_the_pointgoal_families_and_the_roam_splits_stay_as_they_were():

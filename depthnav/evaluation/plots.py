@@ -58,6 +58,7 @@ def trajectories_png(world_name: str, results, out: Path, title: str, grid: int 
             xy = np.array(r.trajectory)
             ax.plot(xy[:, 0], xy[:, 1], color=OUTCOME_COLOURS[r.outcome], lw=1.2)
             ax.plot(xy[0, 0], xy[0, 1], "o", color="tab:blue", ms=3)
+            _draw_goal(ax, r)
             ax.set_title(f"world {r.seed}: {r.outcome}" + (f" ({r.hit_class})" if r.hit_class else ""), fontsize=9)
             pb.resetSimulation(physicsClientId=client)
         for ax in list(axes.flat)[len(shown):]:
@@ -108,6 +109,14 @@ def worlds_png(names: list[str], out: Path, indices: list[int] | None = None) ->
     plt.close(fig)
 
 
+def _draw_goal(ax, result) -> None:
+    """A pointgoal episode's goal: a star, with a line from the spawn."""
+    if result.goal is not None:
+        ax.plot(*result.goal, "*", color="gold", ms=9, markeredgecolor="black", markeredgewidth=0.5)
+        ax.plot([result.trajectory[0][0], result.goal[0]], [result.trajectory[0][1], result.goal[1]], ":",
+                color="gray", lw=0.6)
+
+
 def trajectories(world, results, out: Path, title: str) -> None:
     """Every episode's path, coloured by outcome, over the map (obstacles at the file's positions)."""
     world.place_obstacles(None)
@@ -117,6 +126,7 @@ def trajectories(world, results, out: Path, title: str) -> None:
         xy = np.array(r.trajectory)
         ax.plot(xy[:, 0], xy[:, 1], color=OUTCOME_COLOURS[r.outcome], lw=0.8, alpha=0.6)
         ax.plot(xy[0, 0], xy[0, 1], "o", color="tab:blue", ms=2)
+        _draw_goal(ax, r)
         if r.outcome == "collision":
             ax.plot(xy[-1, 0], xy[-1, 1], "x", color="tab:red", ms=5)
     handles = [plt.Line2D([], [], color=c, label=k) for k, c in OUTCOME_COLOURS.items()]
