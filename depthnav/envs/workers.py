@@ -51,9 +51,13 @@ def map_in_workers(fn: Callable[[Any], Any], items: Iterable[Any], workers: int,
             try:
                 yield future.result()
             except BrokenProcessPool:
-                dead = [p for p in processes if not p.is_alive()] or processes
-                dead[0].join(timeout=2)  # reaped, so its exit code or signal is known
-                ended = f"pid {dead[0].pid} {how_it_ended(dead[0].exitcode)}"
+                # let the executor finish breaking down first: it terminates the others (SIGTERM) and reaps every
+                # worker, so each exit code is known; reading them while it reaps could lose one (ECHILD)
+                executor.shutdown(wait=True, cancel_futures=True)
+                codes = [(p, p.exitcode) for p in processes]
+                dead = ([pc for pc in codes if pc[1] not in (None, 0, -signal.SIGTERM)]
+                        or [pc for pc in codes if pc[1] not in (None, 0)] or codes)
+                ended = f"pid {dead[0][0].pid} {how_it_ended(dead[0][1])}"
                 raise WorkerFailed(f"{what} ({ended}) died while {doing(item)} was in progress") from None
     finally:
         processes = processes or list((executor._processes or {}).values())
