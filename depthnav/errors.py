@@ -45,6 +45,10 @@ class WriteFailed(Exception):
     """A file could not be written (disk full, quota, a read-only folder): the previous one stays (exit code 1)."""
 
 
+class Stalled(Exception):
+    """A ROS 2 peer did not answer in time (no driver, no reset service, no command): exit code 1."""
+
+
 class Terminated(KeyboardInterrupt):
     """SIGTERM (what Slurm, Kubernetes, systemd and `timeout` send): handled as Ctrl-C is, exit code 143."""
 

@@ -1,5 +1,5 @@
 """The package's one layer order, walked over every import (late imports inside functions included):
-errors, data and files, then runtime, config, sim, envs, rl, evaluation, cli. No module imports one of a higher layer,
+errors, data and files, then runtime, config, sim, envs, rl, evaluation, ros2, cli. No module imports one of a higher layer,
 and no two modules import each other, directly or round a longer cycle."""
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from pathlib import Path
 import depthnav
 
 PACKAGE = Path(depthnav.__file__).parent
-LAYERS = ["errors", "data", "files", "runtime", "config", "sim", "envs", "rl", "evaluation", "cli"]
+LAYERS = ["errors", "data", "files", "runtime", "config", "sim", "envs", "rl", "evaluation", "ros2", "cli"]
 
 
 def _module(path: Path) -> str:

@@ -194,7 +194,7 @@ def test_a_pointgoal_export_carries_the_goal_and_the_navigator_takes_it(tmp_path
     from depthnav.rl import checkpoint as ckpt
     from depthnav.rl.export import export
     from depthnav.rl.policy import ActorCritic
-    from depthnav.runtime.deploy import Navigator, replay
+    from depthnav.runtime.deploy import Navigator, load_frames, replay
 
     config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=pointgoal(),
                        observation=ObservationConfig(action_planes=True))
@@ -211,24 +211,24 @@ def test_a_pointgoal_export_carries_the_goal_and_the_navigator_takes_it(tmp_path
         nav.act(recorded["frames"][0])
     nav.act(recorded["frames"][0], (3.0, 4.0))
     assert np.allclose(nav.last_observation[0, -3:, 0, 0], [0.5, 0.6, 0.8])  # 5 m of 10, bearing atan2(4, 3)
-    actions, _ = replay(tmp_path / "out", tmp_path / "out" / "frames.npz")
+    actions, _ = replay(tmp_path / "out", *load_frames(tmp_path / "out" / "frames.npz"), "frames.npz")
     assert actions.shape == (8, 2)
     np.savez(tmp_path / "bare.npz", frames=recorded["frames"])
     from depthnav.errors import RunDirError
 
     with pytest.raises(RunDirError, match="expected a 'goals' array"):
-        replay(tmp_path / "out", tmp_path / "bare.npz")
+        replay(tmp_path / "out", *load_frames(tmp_path / "bare.npz"), "bare.npz")
 
 
 def test_the_goal_the_env_observes_is_the_one_a_robot_passes_the_navigator():
     """The env's goal planes equal runtime.history.goal_features of the goal in the robot frame from odometry."""
-    from depthnav.envs.pointgoal import goal_in_robot_frame
+    from depthnav.runtime.history import goal_in_robot_frame
     from depthnav.runtime.history import goal_features as robot_features
 
     env = DepthNavEnv("unseen", task=pointgoal(), sim="fast", observation=ObservationConfig(action_planes=True))
     obs, _ = env.reset(seed=2)
     for w in (0.3, -0.4, 0.1):
         obs, *_ = env.step(np.array([0.2, w]))
-    x, y = goal_in_robot_frame(env.goal, env.odometry.pose)
+    x, y = goal_in_robot_frame(env.goal, env.odometry.pose.x, env.odometry.pose.y, env.odometry.pose.yaw)
     assert np.allclose(obs[-3:, 0, 0], robot_features(x, y, 10.0))
     env.close()

@@ -24,6 +24,7 @@ import numpy as np
 
 from ..config.schema import ObservationConfig, TaskConfig
 from ..runtime.history import goal_features as robot_goal_features
+from ..runtime.history import goal_in_robot_frame
 from ..sim.robot import Pose
 
 GOAL_FEATURES = 3  # scaled distance, cos and sin of the bearing
@@ -82,16 +83,9 @@ def choose_goal(task: TaskConfig, points: list[tuple[float, float]], from_spawn:
     raise ValueError("a world without goal points")
 
 
-def goal_in_robot_frame(goal: tuple[float, float], estimate: Pose) -> tuple[float, float]:
-    """The goal from the estimated pose, in metres: x forward, y left (what a robot integrator passes the Navigator)."""
-    dx, dy = goal[0] - estimate.x, goal[1] - estimate.y
-    c, s = math.cos(estimate.yaw), math.sin(estimate.yaw)
-    return c * dx + s * dy, -s * dx + c * dy
-
-
 def goal_features(goal: tuple[float, float], estimate: Pose, observation: ObservationConfig) -> np.ndarray:
     """The goal as the policy sees it from the estimated pose (runtime/history.goal_features: one encoding)."""
-    return robot_goal_features(*goal_in_robot_frame(goal, estimate), observation.goal_range_m)
+    return robot_goal_features(*goal_in_robot_frame(goal, estimate.x, estimate.y, estimate.yaw), observation.goal_range_m)
 
 
 def goal_bounds() -> tuple[np.ndarray, np.ndarray]:

@@ -192,7 +192,7 @@ def _rollout(slots: list[_Slot], policy: dict[str, Any], obs: np.ndarray, noise:
     if _POLICY.get("build") != build:  # the trainer's network class comes with the message: envs import no rl code
         _POLICY.update(build=build, net=policy["factory"](*build).to(memory_format=torch.channels_last))
     net = _POLICY["net"]
-    net.load_state_dict(policy["state_dict"])
+    net.load_state_dict({k: torch.from_numpy(v) for k, v in policy["state_dict"].items()})
     steps, k = noise.shape[:2]
     out: dict[str, Any] = {name: np.zeros((steps, k, *shape), np.float32) for name, shape in
                            (("obs", obs.shape[1:]), ("u", (2,)), ("log_prob", ()), ("rewards", ()),

@@ -28,7 +28,7 @@ from .checkpoint import fresh_run_dir, load_policy, sha256
 from ..config.schema import RunConfig
 from ..runtime.deploy import CONTRACT, CONTRACT_SCHEMA, CONTRACT_VERSION, Navigator, read_contract, session
 from ..envs.env import pipeline_params
-from ..envs.pointgoal import goal_in_robot_frame
+from ..runtime.history import goal_in_robot_frame
 from ..envs.spec import EnvSpec
 from ..errors import CheckpointError, ParityError, RunDirError
 from .policy import ActorCritic, DeterministicActor
@@ -57,7 +57,7 @@ def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int
     for _ in range(count):
         frames.append(np.round(env.last_depth * 1000).clip(0, 65535).astype(np.uint16))
         if env.pointgoal:
-            goals.append(goal_in_robot_frame(env.goal, env.odometry.pose))
+            goals.append(goal_in_robot_frame(env.goal, env.odometry.pose.x, env.odometry.pose.y, env.odometry.pose.yaw))
         action = policy.act(torch.from_numpy(obs[None]), deterministic=True)[0][0].numpy()
         obs, _, terminated, truncated, _ = env.step(action)
         if terminated or truncated:

@@ -198,7 +198,10 @@ class Trainer:
         steps = max(1, cfg.ppo.rollout_steps // self.n_envs)
         noise = torch.randn(steps, self.n_envs, 2).numpy()
         policy = {"factory": ActorCritic, "network": cfg.network, "shape": self.obs_shape, "v_max": cfg.task.v_max,
-                  "w_max": cfg.task.w_max, "state_dict": self.policy.state_dict()}
+                  "w_max": cfg.task.w_max,
+                  # numpy, not tensors: a tensor crosses the pipe as shared memory whose file descriptor the worker
+                  # fetches from this process afterwards, and a worker killed in that exchange printed a traceback here
+                  "state_dict": {k: v.detach().cpu().numpy() for k, v in self.policy.state_dict().items()}}
         parts = vec.rollout(policy, obs, noise)
         buf = RolloutBuffer(steps, self.n_envs, self.obs_shape)
         for name in ("obs", "u", "log_prob", "rewards", "terminated", "truncated"):

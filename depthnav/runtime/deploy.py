@@ -147,10 +147,8 @@ def safety_stop(contract: dict[str, Any], params: PipelineParams) -> SafetyStop 
                         stop.get("footprint_m", (0.0, 0.0)))
 
 
-def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:
-    """Shadow mode: the export on recorded frames; returns actions (N x 2) and latency per frame (ms)."""
-    import time
-
+def load_frames(frames_file: Path) -> tuple[np.ndarray, np.ndarray | None]:
+    """Recorded frames (N x H x W uint16 mm) and, if stored, their goals (N x 2) from a .npz file."""
     problem = not_a_file(frames_file, "a replay file (.npz)")
     if problem:
         raise RunDirError(problem)
@@ -163,14 +161,26 @@ def replay(folder: Path, frames_file: Path) -> tuple[np.ndarray, np.ndarray]:
     frames = data["frames"]
     if frames.ndim != 3 or len(frames) == 0:
         raise RunDirError(f"{frames_file}: 'frames' must be N x H x W with N >= 1, got shape {frames.shape}")
+    return frames, data["goals"] if "goals" in data else None
+
+
+def replay(folder: Path, frames: np.ndarray, goals: np.ndarray | None, source: str) -> tuple[np.ndarray, np.ndarray]:
+    """Shadow mode: the export on recorded frames (from `source`); returns actions (N x 2) and latency per frame (ms).
+    A frame the Navigator refuses (FrameError: all holes, a wrong shape) gets the robot's answer, zero, and a NaN
+    latency."""
+    import time
+
     nav = Navigator.from_export(folder)
-    goals = data["goals"] if "goals" in data else None
     if nav.goal_range_m is not None and (goals is None or goals.shape != (len(frames), 2)):
-        raise RunDirError(f"{frames_file}: this export heads for a goal: expected a 'goals' array of N x 2 "
+        raise RunDirError(f"{source}: this export heads for a goal: expected a 'goals' array of N x 2 "
                           "(x forward, y left, metres) beside the frames")
     actions, latency = [], []
     for i, frame in enumerate(frames):
         t = time.perf_counter()
-        actions.append(nav.act(frame, None if nav.goal_range_m is None else tuple(goals[i])))
-        latency.append((time.perf_counter() - t) * 1e3)
+        try:
+            actions.append(nav.act(frame, None if nav.goal_range_m is None else tuple(goals[i])))
+            latency.append((time.perf_counter() - t) * 1e3)
+        except FrameError:
+            actions.append((0.0, 0.0))
+            latency.append(float("nan"))
     return np.array(actions, np.float32), np.array(latency)

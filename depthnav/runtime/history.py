@@ -73,6 +73,13 @@ def with_action_planes(frames: np.ndarray, command: np.ndarray, v_max: float, w_
     return with_planes(frames, scaled_command(command, v_max, w_max))
 
 
+def goal_in_robot_frame(goal: tuple[float, float], x: float, y: float, yaw: float) -> tuple[float, float]:
+    """A goal point (odometry frame) seen from the pose (x, y, yaw) in that frame: metres, x forward, y left."""
+    dx, dy = goal[0] - x, goal[1] - y
+    c, s = math.cos(yaw), math.sin(yaw)
+    return c * dx + s * dy, -s * dx + c * dy
+
+
 def goal_features(x_forward_m: float, y_left_m: float, range_m: float) -> np.ndarray:
     """A pointgoal's goal in the robot frame (metres; x forward, y left) as the policy reads it:
     (min(distance / range_m, 1), cos bearing, sin bearing), Habitat's encoding with the distance scaled."""

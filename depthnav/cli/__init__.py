@@ -1,72 +1,21 @@
-"""The `depthnav` command line: parse, load config, call the library, print.
-
-This is the only place that turns errors into exit codes: 2 for bad input (one line, no traceback),
-1 for a runtime failure (a dead worker, a failed write, a diverged run), 130 for Ctrl-C and 143 for SIGTERM, which
-every command handles as it handles Ctrl-C (Slurm, Kubernetes, systemd and `timeout` send it before SIGKILL).
-"""
+"""The `depthnav` command line: parse, load config, call the library, print. The exit codes are common.py's;
+the ROS 2 commands are ros2.py's."""
 
 from __future__ import annotations
 
-import functools
-import signal
 import sys
-import threading
 import time
 from pathlib import Path
 from typing import Annotated, Callable, Optional
 
 import typer
-from rich.console import Console
 
-from .errors import ConfigError, DepthnavError, Terminated, TrainingDiverged, WorkerFailed, WriteFailed
-from .files import write_json
+from ..errors import ConfigError, TrainingDiverged, WorkerFailed, WriteFailed
+from ..files import write_json
+from .common import check_sim, cli_errors, console, err, print_report, stopped, task_overrides
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, pick, hard-worlds, sweep, ssim-check, bench, export.")
-console = Console()
-err = Console(stderr=True, soft_wrap=True)  # one error, one line: never wrapped
-
-
-def _on_sigterm(signum, frame) -> None:
-    raise Terminated()
-
-
-def stopped(exc: KeyboardInterrupt) -> tuple[str, int]:
-    """What stopped the command and its exit code: Ctrl-C 130, SIGTERM 143."""
-    return ("terminated (SIGTERM)", 143) if isinstance(exc, Terminated) else ("interrupted", 130)
-
-
-def cli_errors(fn: Callable) -> Callable:
-    """Turn library errors into one line and an exit code; SIGTERM becomes what Ctrl-C is."""
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        if threading.current_thread() is threading.main_thread():
-            signal.signal(signal.SIGTERM, _on_sigterm)
-            # past a file-size limit a write fails with EFBIG (a WriteFailed naming the file) instead of killing us
-            signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
-        try:
-            return fn(*args, **kwargs)
-        except DepthnavError as exc:
-            err.print(f"error: {exc}", markup=False, highlight=False)
-            raise typer.Exit(2) from None
-        except (TrainingDiverged, WorkerFailed, WriteFailed) as exc:
-            err.print(f"stopped: {exc}", markup=False, highlight=False)
-            raise typer.Exit(1) from None
-        except KeyboardInterrupt as exc:  # outside a training loop (which says more): nothing half-written to keep
-            what, code = stopped(exc)
-            err.print(what, highlight=False)
-            raise typer.Exit(code) from None
-
-    return wrapper
-
-
-def _check_sim(sim: str) -> None:
-    """--sim names a simulation backend (envs/env.py SIMS)."""
-    from .envs.env import SIMS
-
-    if sim not in SIMS:
-        raise typer.BadParameter(f"expected {' or '.join(SIMS)}, got '{sim}'", param_hint="--sim")
+                  help="Depth-only robot navigation learned by PPO: train, resume, eval, distill, pick, hard-worlds, sweep, ssim-check, bench, export, world, ros2.")
 
 
 def _training_display():
@@ -138,8 +87,8 @@ def train(
     init: Annotated[Optional[Path], typer.Option(help="start from this checkpoint's policy weights (same network)")] = None,
 ) -> None:
     """Train a policy through a curriculum's stages with PPO."""
-    from .config.schema import load_run_config
-    from .rl import train as training
+    from ..config.schema import load_run_config
+    from ..rl import train as training
 
     overrides = list(set_ or []) + ([f"ppo.workers={workers}"] if workers is not None else [])
     config = load_run_config(curriculum, overrides, seed)
@@ -154,8 +103,8 @@ def train(
 @cli_errors
 def resume(run_dir: Annotated[Path, typer.Argument(help="a run directory made by depthnav train or depthnav distill")]) -> None:
     """Continue an interrupted run exactly, to the end its train (or distill) command set."""
-    from .rl import train as training
-    from .rl.distill import is_distill_run, resume_distill
+    from ..rl import train as training
+    from ..rl.distill import is_distill_run, resume_distill
 
     if is_distill_run(run_dir):
         _run_distill(lambda report: resume_distill(run_dir, report), run_dir)
@@ -177,8 +126,8 @@ def distill(
     round on validation."""
     from dataclasses import replace
 
-    from .config.distill import load_distill_config
-    from .rl.distill import distill as run
+    from ..config.distill import load_distill_config
+    from ..rl.distill import distill as run
 
     config = load_distill_config(config_path, list(set_ or []), seed)
     if teacher is not None:
@@ -221,7 +170,7 @@ def eval_(
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write the report as JSON")] = None,
     plot: Annotated[Optional[Path], typer.Option(help="PNG of every trajectory over the map")] = None,
     video: Annotated[Optional[Path], typer.Option(help="GIF/MP4 of the first episode: depth input and top-down view")] = None,
-    replay: Annotated[Optional[Path], typer.Option(help="shadow mode: run an export on recorded frames (.npz)")] = None,
+    replay: Annotated[Optional[Path], typer.Option(help="shadow mode: run an export on recorded frames (.npz or a rosbag2)")] = None,
     export_dir: Annotated[Optional[Path], typer.Option("--export", help="export folder for --replay")] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="override the policy's camera/preprocess/task/safety config, e.g. preprocess.inpaint=false")] = None,
     workers: Annotated[int, typer.Option(min=1, help="processes to spread the episodes over (results identical to 1)")] = 1,
@@ -232,19 +181,19 @@ def eval_(
     """Evaluate a policy against baselines on identical episodes (or replay frames through an export)."""
     if replay is not None:
         return _replay(replay, export_dir, json_path)
-    from .evaluation import evaluate as ev
-    from .rl.checkpoint import load_policy
-    from .config.world_names import check_world
+    from ..evaluation import evaluate as ev
+    from ..rl.checkpoint import load_policy
+    from ..config.world_names import check_world
 
     if policy not in ("learned", "reactive", "map", "expert", "bug2"):
         raise typer.BadParameter(f"expected learned, reactive, map, expert or bug2, got '{policy}'", param_hint="--policy")
-    _check_sim(sim)
+    check_sim(sim)
     check_world(world)  # unknown world: a clear error before anything runs
     model, config, source = None, None, None
     if policy == "learned" or checkpoint is not None:
         source = checkpoint or ev.default_checkpoint()
         model, config, _ = load_policy(source)
-    overrides = list(set_ or []) + _task_overrides(task, goal)
+    overrides = list(set_ or []) + task_overrides(task, goal)
     trained_for = config.task.kind if config else None
     if overrides:
         config = ev.override(config, overrides)
@@ -257,7 +206,7 @@ def eval_(
     controller = ev.make_controller(policy, spec, model, stochastic, config)
     recorder = None
     if video is not None:
-        from .evaluation.video import EpisodeRecorder
+        from ..evaluation.video import EpisodeRecorder
 
         recorder = EpisodeRecorder()
     from rich.progress import Progress
@@ -277,11 +226,11 @@ def eval_(
     report = ev.summarize(results, {"policy": policy, "checkpoint": str(source) if source else None, "world": world,
                                     "seed": seed, "time_limit_s": time_limit, "stochastic": stochastic, "sim": sim,
                                     "task": spec.task.kind, "overrides": overrides, **timing})
-    _print_report(report)
+    print_report(report)
     if json_path:
         write_json(json_path, {**report, "per_episode": ev.results_json(results)})
     if plot:
-        from .evaluation.plots import trajectories_png
+        from ..evaluation.plots import trajectories_png
 
         trajectories_png(world, results, plot, f"{policy} on {world}: {report['success_rate']:.0%} success of {len(results)}")
     if recorder:
@@ -303,9 +252,9 @@ def pick(
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="a safety stop for every candidate, kept in the copy's config, e.g. safety.stop_m=0.4")] = None,
 ) -> None:
     """Evaluate candidates on identical validation episodes; copy the best (success, then fewest collisions) to --out."""
-    from .evaluation.pick import pick as run
+    from ..evaluation.pick import pick as run
 
-    _check_sim(sim)
+    check_sim(sim)
     with console.status("picking ..") as status:
         result = run(checkpoints, out, world, episodes, seed, workers, sim, time_limit,
                      lambda path: status.update(f"evaluating {path} on {episodes} episodes of {world} ..."), set_ or [])
@@ -325,73 +274,31 @@ def hard_worlds(
     teacher: Annotated[Optional[Path], typer.Option(help="the teacher's report on the same episodes: keep the worlds it drove")] = None,
 ) -> None:
     """Print the training worlds a policy failed in, as a list for --set generator.replay_worlds=..."""
-    from .evaluation.mine import hard_worlds as mine
+    from ..evaluation.mine import hard_worlds as mine
 
     print("[" + ", ".join(map(str, mine(report, teacher))) + "]")  # plain print: rich would wrap it for `$(...)`
 
 
-def _task_overrides(task: Optional[str], goal: Optional[str]) -> list[str]:
-    """--task and --goal as the config overrides they are (task.kind, task.goal)."""
-    out = []
-    if task is not None:
-        if task not in ("roam", "pointgoal"):
-            raise typer.BadParameter(f"expected roam or pointgoal, got '{task}'", param_hint="--task")
-        out.append(f"task.kind={task}")
-    if goal is not None:
-        try:
-            x, y = (float(v) for v in goal.split(","))
-        except ValueError:
-            raise typer.BadParameter(f"expected X,Y in metres, got '{goal}'", param_hint="--goal") from None
-        out += ([] if task else ["task.kind=pointgoal"]) + [f"task.goal=[{x}, {y}]"]
-    return out
-
-
-def _print_report(report: dict) -> None:
-    from rich.table import Table
-
-    table = Table(title=f"{report['policy']} on {report['world']} ({report['episodes']} episodes)")
-    table.add_column("metric")
-    table.add_column("value", justify="right")
-    lo, hi = report["success_ci95"]
-    nav = report["mean_nav_time_s"]
-    rows = [("success rate", f"{report['success_rate']:.1%} (95% CI {lo:.1%}-{hi:.1%})"),
-            ("collision rate", f"{report['collision_rate']:.1%}"),
-            ("collision-free survival", f"{report['survival_rate']:.1%}"),
-            ("collisions by class", ", ".join(f"{k} {v}" for k, v in report["collisions_by_class"].items())),
-            ("timeout rate", f"{report['timeout_rate']:.1%}"),
-            *([("SPL (mean shortest path)", f"{report['spl']:.3f} ({report['mean_geodesic_m']:.1f} m)")]
-              if report.get("spl") is not None else []),
-            ("mean navigation time (successes)", "n/a" if nav is None else f"{nav:.1f} s"),
-            ("mean path length", f"{report['mean_path_length_m']:.2f} m"),
-            ("mean |angular velocity|", f"{report['mean_abs_angular_velocity']:.3f} rad/s"),
-            ("spin rate", f"{report['spin_rate']:.1%}"),
-            ("decision time p50 / p99", f"{report['decision_ms_p50']:.3f} / {report['decision_ms_p99']:.3f} ms"),
-            ("wall time", f"{report['wall_s']:.0f} s on {report['workers']} worker(s), "
-                          f"{report['env_steps_per_s']:.0f} env steps/s ({report['sim']})"),
-            ("checkpoint", str(report["checkpoint"]))]
-    if report.get("by_family"):
-        rows.insert(4, ("success by family", ", ".join(f"{f} {c['success']}/{sum(c.values())}"
-                                                         for f, c in report["by_family"].items())))
-    for k, v in rows:
-        table.add_row(k, v)
-    console.print(table)
-
-
 def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path]) -> None:
-    """Shadow mode: the exported model on recorded frames, actions and latency per frame."""
+    """Shadow mode: the exported model on recorded frames (.npz, or a rosbag2's depth topic), actions and latency."""
     import numpy as np
 
-    from .runtime.deploy import replay
+    from ..ros2.bag import is_bag, read_frames
+    from ..runtime.deploy import load_frames, replay
 
     if export_dir is None:
         raise typer.BadParameter("--replay needs --export DIR", param_hint="--export")
-    actions, latency = replay(export_dir, frames)
-    console.print(f"{len(actions)} frames through {export_dir}: latency p50 {np.median(latency):.3f} ms, "
-                  f"p99 {np.percentile(latency, 99):.3f} ms (preprocessing + inference)")
+    recorded, goals = (read_frames(frames)[0], None) if is_bag(frames) else load_frames(frames)
+    actions, latency = replay(export_dir, recorded, goals, str(frames))
+    refused = int(np.isnan(latency).sum())
+    console.print(f"{len(actions)} frames through {export_dir}: latency p50 {np.nanmedian(latency):.3f} ms, "
+                  f"p99 {np.nanpercentile(latency, 99):.3f} ms (preprocessing + inference)"
+                  + (f"; {refused} refused (zero command)" if refused else ""))
     console.print(f"v: mean {actions[:, 0].mean():.3f} m/s [{actions[:, 0].min():.3f}, {actions[:, 0].max():.3f}]; "
                   f"w: mean {actions[:, 1].mean():.3f} rad/s [{actions[:, 1].min():.3f}, {actions[:, 1].max():.3f}]")
     if json_path:
-        write_json(json_path, {"frames": len(actions), "latency_ms": latency.tolist(),
+        write_json(json_path, {"frames": len(actions), "refused": refused,
+                               "latency_ms": [None if np.isnan(x) else x for x in latency.tolist()],
                                "actions": actions.tolist()})
 
 
@@ -404,8 +311,8 @@ def sweep(
     report_only: Annotated[bool, typer.Option("--report-only", help="aggregate the finished trials, run none")] = False,
 ) -> None:
     """Seed x setting grid on Ray: each trial a resumable train run plus its eval; unfinished trials rerun."""
-    from .config.sweep import load_sweep
-    from .evaluation.sweep import sweep as run
+    from ..config.sweep import load_sweep
+    from ..evaluation.sweep import sweep as run
 
     config = load_sweep(sweep_file)
     out = out or Path("sweeps") / sweep_file.stem
@@ -441,8 +348,8 @@ def world_show(
     index: Annotated[Optional[list[int]], typer.Option(help="procedural world indices (default 0)")] = None,
 ) -> None:
     """Draw worlds from above (walls, obstacles, spawn cells blue, goal green, dark and reflective walls)."""
-    from .evaluation.plots import worlds_png
-    from .config.world_names import check_world
+    from ..evaluation.plots import worlds_png
+    from ..config.world_names import check_world
 
     for name in names:
         check_world(name)
@@ -464,11 +371,11 @@ def ssim_check(
     """Does downsampled depth keep the scene's structure (SSIM), and may the fast render stand in?"""
     from rich.table import Table
 
-    from .evaluation.ssim import ssim_check as run, stages_png
+    from ..evaluation.ssim import ssim_check as run, stages_png
 
-    from .config.world_names import check_world
+    from ..config.world_names import check_world
 
-    _check_sim(sim)
+    check_sim(sim)
     check_world(world)
     with console.status(f"rendering {frames} native frames in {world} ..."):
         report, stages = run(world, frames, seed)
@@ -480,7 +387,7 @@ def ssim_check(
         table.add_row(label, f"{r['mean']:.4f}", f"{r['min']:.4f}", f"{r['max']:.4f}")
     console.print(table)
     if sim == "fast":
-        from .evaluation.ssim import backend_agreement, contact_agreement
+        from ..evaluation.ssim import backend_agreement, contact_agreement
 
         with console.status(f"fast backend vs PyBullet: {poses} frames, {20 * poses} contact poses ..."):
             report["fast_vs_pybullet"] = {"depth": backend_agreement(world, poses, seed),
@@ -512,9 +419,9 @@ def bench(
     png: Annotated[Optional[Path], typer.Option(help="--soak: PNG of each worker's resident memory against the steps")] = None,
 ) -> None:
     """What the policy costs (FLOPs, latency, memory) and how fast the simulator and trainer run; or a soak."""
-    from .evaluation.bench import run_bench
-    from .errors import CheckpointError
-    from .evaluation.evaluate import default_checkpoint
+    from ..evaluation.bench import run_bench
+    from ..errors import CheckpointError
+    from ..evaluation.evaluate import default_checkpoint
 
     if device != "cpu":
         raise typer.BadParameter(f"only cpu is supported here, got '{device}'", param_hint="--device")
@@ -537,7 +444,7 @@ def _soak(checkpoint: Path, steps: int, workers: int, json_path: Optional[Path],
     """bench --soak: millions of steps, a new world every episode; the figures, the JSON and the memory curve."""
     from rich.progress import Progress
 
-    from .evaluation.soak import soak as run, soak_png
+    from ..evaluation.soak import soak as run, soak_png
 
     with Progress(console=console, disable=not console.is_terminal) as bar:
         task = bar.add_task(f"soak of {checkpoint.name}", total=steps)
@@ -617,9 +524,9 @@ def export(
     force: Annotated[bool, typer.Option(help="replace an existing export in --out")] = False,
 ) -> None:
     """Export the deterministic actor with a deployment contract, and check parity against torch."""
-    from .evaluation.evaluate import default_checkpoint
-    from .errors import ParityError
-    from .rl.export import export as run
+    from ..evaluation.evaluate import default_checkpoint
+    from ..errors import ParityError
+    from ..rl.export import export as run
 
     source = checkpoint or default_checkpoint()
     try:
@@ -635,6 +542,11 @@ def export(
     if "quantized" in contract:
         console.print(f"int8 model: {contract['quantized']['file']}, max |torch - int8| = "
                       f"{contract['quantized']['max_abs_diff']:.2e}")
+
+
+from .ros2 import ros2_app  # noqa: E402  (after the app it joins)
+
+app.add_typer(ros2_app, name="ros2")
 
 
 def main() -> None:  # pragma: no cover
