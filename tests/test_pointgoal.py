@@ -232,3 +232,70 @@ def test_the_goal_the_env_observes_is_the_one_a_robot_passes_the_navigator():
     x, y = goal_in_robot_frame(env.goal, env.odometry.pose.x, env.odometry.pose.y, env.odometry.pose.yaw)
     assert np.allclose(obs[-3:, 0, 0], robot_features(x, y, 10.0))
     env.close()
+
+
+def test_the_trail_reads_old_crumbs_by_sector_in_the_robot_frame():
+    from depthnav.runtime.trail import Trail
+
+    trail = Trail(sectors=8, radius_m=3.0, spacing_m=0.25, skip_m=0.75)
+    for i in range(13):  # east along y = 0 from x = 0 to x = 3: 13 crumbs
+        trail.update(i * 0.25, 0.0)
+    facing_west = trail.features(3.0, 0.0, math.pi)  # at the end, turned round: the path is ahead
+    assert facing_west[0] > 0.5 and facing_west[1:].sum() == 0  # the last 0.75 m (3 crumbs) left out
+    facing_north = trail.features(3.0, 0.0, math.pi / 2)  # the path is on the left (west, 90 deg)
+    assert facing_north[2] > 0.5 and facing_north.sum() == facing_north[2]
+    assert trail.features(10.0, 10.0, 0.0).sum() == 0  # nothing within 3 m
+    copy = Trail(8)
+    copy.set_state(trail.get_state())
+    assert np.array_equal(copy.features(1.0, 1.0, 0.3), trail.features(1.0, 1.0, 0.3))
+
+
+def test_the_trail_the_env_observes_is_the_one_the_navigator_computes_from_odometry():
+    """An env with trail_sectors: its planes after the goal's are runtime.trail's, fed the odometry poses one per
+    step, as the Navigator is on the robot; the teacher's vector carries the same values."""
+    from depthnav.runtime.trail import Trail
+
+    obs_cfg = ObservationConfig(action_planes=True, trail_sectors=8)
+    env = DepthNavEnv("unseen", task=pointgoal(), sim="fast", observation=obs_cfg, privileged=True)
+    assert env.observation_space.shape[0] == 1 + 2 + 3 + 8
+    obs, _ = env.reset(seed=2)
+    robot = Trail(8, obs_cfg.trail_radius_m, obs_cfg.trail_spacing_m)
+    for k in range(60):
+        pose = env.odometry.pose
+        robot.update(pose.x, pose.y)
+        assert np.allclose(obs[-8:, 0, 0], robot.features(pose.x, pose.y, pose.yaw))
+        assert np.allclose(env.privileged_obs()[-8:], obs[-8:, 0, 0])
+        obs, *_ = env.step(np.array([0.2, 0.6 if k % 20 < 10 else -0.6]))
+    assert obs[-8:, 0, 0].sum() > 0  # it has been somewhere
+    env.close()
+    from depthnav.config.schema import RunConfig, StageConfig
+    from depthnav.config.strictyaml import Invalid
+
+    with pytest.raises(Invalid, match="needs task.kind pointgoal"):  # the loader names the file and the key
+        RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), observation=obs_cfg)
+
+
+def test_a_trail_policy_exports_and_the_navigator_needs_the_odometry_pose(tmp_path):
+    import torch
+
+    from depthnav.config.schema import RunConfig, StageConfig
+    from depthnav.errors import FrameError, RunDirError
+    from depthnav.rl import checkpoint as ckpt
+    from depthnav.rl.export import export
+    from depthnav.rl.policy import ActorCritic
+    from depthnav.runtime.deploy import Navigator, load_frames, replay
+
+    config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=pointgoal(),
+                       observation=ObservationConfig(action_planes=True, trail_sectors=6))
+    torch.manual_seed(1)
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3 + 6, 27, 64), 0.22, 0.5), config))
+    contract = export(tmp_path / "p.pt", tmp_path / "out", world="unseen", frames=12, int8=False)
+    assert contract["trail"]["sectors"] == 6 and contract["parity"]["passed"]
+    frames, goals, poses = load_frames(tmp_path / "out" / "frames.npz")
+    assert poses.shape == (12, 3)
+    with pytest.raises(FrameError, match="odometry pose"):
+        Navigator.from_export(tmp_path / "out").act(frames[0], tuple(goals[0]))
+    actions, _ = replay(tmp_path / "out", frames, goals, poses, "frames.npz")
+    assert actions.shape == (12, 2)
+    with pytest.raises(RunDirError, match="'poses' array"):
+        replay(tmp_path / "out", frames, goals, None, "frames.npz")

@@ -255,7 +255,7 @@ def test_record_a_topic_and_replay_the_bag_through_the_export(drive, exported, t
                             timeout=120)
     assert result.returncode == 0, result.stderr
     from_bag = np.array(json.loads((tmp_path / "replay.json").read_text())["actions"])
-    direct, _ = replay(exported, recorded, None, "frames")
+    direct, _ = replay(exported, recorded, None, None, "frames")
     np.testing.assert_array_equal(from_bag, direct)
 
 
@@ -285,8 +285,8 @@ def test_the_drive_node_loads_neither_torch_nor_pybullet():
 
 
 def test_a_pointgoal_export_drives_evals_episodes_from_goal_pose_and_odom(tmp_path):
-    """A pointgoal policy (untrained weights: what matters is the plumbing) takes its goal from /goal_pose and its
-    pose from /odom: over DDS in lockstep, the same outcomes, steps and SPL as eval on the same seeds."""
+    """A pointgoal policy with a trail (untrained weights: what matters is the plumbing) takes its goal from
+    /goal_pose and its pose from /odom: over DDS in lockstep, the same outcomes, steps and SPL as eval."""
     import torch
 
     from depthnav.config.schema import ObservationConfig, RunConfig, StageConfig, TaskConfig
@@ -294,9 +294,9 @@ def test_a_pointgoal_export_drives_evals_episodes_from_goal_pose_and_odom(tmp_pa
     from depthnav.rl.policy import ActorCritic
 
     config = RunConfig(stages=(StageConfig(name="a", world="procedural:goal-validation", max_steps=1),),
-                       task=TaskConfig(kind="pointgoal"), observation=ObservationConfig(action_planes=True))
+                       task=TaskConfig(kind="pointgoal"), observation=ObservationConfig(action_planes=True, trail_sectors=8))
     torch.manual_seed(3)
-    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3, 27, 64), 0.22, 0.5), config))
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3 + 8, 27, 64), 0.22, 0.5), config))
     done = subprocess.run([sys.executable, "-m", "depthnav.cli", "export", "--checkpoint", str(tmp_path / "p.pt"),
                            "--out", str(tmp_path / "export"), "--no-int8"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr

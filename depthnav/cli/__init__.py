@@ -288,8 +288,8 @@ def _replay(frames: Path, export_dir: Optional[Path], json_path: Optional[Path])
 
     if export_dir is None:
         raise typer.BadParameter("--replay needs --export DIR", param_hint="--export")
-    recorded, goals = (read_frames(frames)[0], None) if is_bag(frames) else load_frames(frames)
-    actions, latency = replay(export_dir, recorded, goals, str(frames))
+    recorded, goals, poses = (read_frames(frames)[0], None, None) if is_bag(frames) else load_frames(frames)
+    actions, latency = replay(export_dir, recorded, goals, poses, str(frames))
     refused = int(np.isnan(latency).sum())
     console.print(f"{len(actions)} frames through {export_dir}: latency p50 {np.nanmedian(latency):.3f} ms, "
                   f"p99 {np.nanpercentile(latency, 99):.3f} ms (preprocessing + inference)"

@@ -244,9 +244,18 @@ class ObservationConfig:
     # frame from odometry (Habitat's encoding): three more values of a teacher's vector, three constant planes of
     # a depth student's input after the command planes
     goal_range_m: float = 10.0
+    # pointgoal memory (runtime/trail.py): per bearing sector, the odometry breadcrumbs within trail_radius_m
+    # (one every trail_spacing_m of travel), after the goal's values; 0 sectors: none
+    trail_sectors: int = 0
+    trail_radius_m: float = 3.0
+    trail_spacing_m: float = 0.25
 
     def __post_init__(self) -> None:
         check(1 <= self.goal_range_m <= 100, "goal_range_m", f"must be in [1, 100] m, got {self.goal_range_m}")
+        check(0 <= self.trail_sectors <= 16, "trail_sectors", f"must be in [0, 16], got {self.trail_sectors}")
+        check(0.5 <= self.trail_radius_m <= 10, "trail_radius_m", f"must be in [0.5, 10] m, got {self.trail_radius_m}")
+        check(0.05 <= self.trail_spacing_m <= 1, "trail_spacing_m",
+              f"must be in [0.05, 1] m, got {self.trail_spacing_m}")
         check(1 <= self.history <= 8, "history", f"must be in [1, 8] frames, got {self.history}")
         check(1 <= self.history_stride <= 20, "history_stride", f"must be in [1, 20] steps, got {self.history_stride}")
         check(self.rays >= 2, "rays", f"must be >= 2, got {self.rays}")
@@ -446,6 +455,8 @@ class RunConfig:
 
     def __post_init__(self) -> None:
         check(len(self.stages) >= 1, "stages", "needs at least one stage")
+        check(self.observation.trail_sectors == 0 or self.task.kind == "pointgoal", "observation.trail_sectors",
+              "is pointgoal memory (from odometry): it needs task.kind pointgoal")
         check(self.safety.stop_m == 0 or self.observation.kind == "depth", "safety.stop_m",
               "reads the depth frame: a ranges teacher has none (0: off)")
         rows = round(self.camera.height * (self.preprocess.scale if self.preprocess.resize else 1))

@@ -47,7 +47,7 @@ from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
 from ..sim.worldgen import generate
 from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
-from .pointgoal import Odometry, choose_goal, goal_bounds, goal_features
+from .pointgoal import Odometry, choose_goal, goal_bounds, goal_features, make_trail
 
 SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
@@ -93,6 +93,7 @@ class DepthNavEnv(gym.Env):
         self.pointgoal = self.task.kind == "pointgoal"
         self.goal: tuple[float, float] | None = None
         self.odometry: Odometry | None = None
+        self.trail = make_trail(self.observation) if self.pointgoal else None  # where the odometry has been
         self.geodesic_m: float | None = None  # pointgoal: the shortest path from the spawn to the goal disk (SPL's l)
         self.client = p.connect(p.DIRECT) if sim == "pybullet" else None  # the fast backend needs no PyBullet
         self.split = split_of(world)  # procedural:<split>, else None
@@ -115,7 +116,7 @@ class DepthNavEnv(gym.Env):
             low, high = np.full(shape, low, np.float32), np.full(shape, high, np.float32)
             plane = np.ones((1, *shape[1:]), np.float32)
             extra = ([(0.0, 1.0), (-1.0, 1.0)] if obs_cfg.action_planes else []) + (  # v / v_max, w / w_max
-                list(zip(*goal_bounds())) if self.pointgoal else [])  # the goal's distance, cos, sin
+                list(zip(*goal_bounds(obs_cfg.trail_sectors))) if self.pointgoal else [])  # goal, trail
             if extra:
                 low = np.concatenate([low] + [lo * plane for lo, _ in extra])
                 high = np.concatenate([high] + [hi * plane for _, hi in extra])
@@ -215,6 +216,9 @@ class DepthNavEnv(gym.Env):
             self.goal = choose_goal(self.task, self.world.goal_points(), from_spawn, self.np_random)
             self.world.set_goal_point(*self.goal, self.task.goal_radius_m)
             self.odometry = Odometry(self.task, self.robot.pose, np.random.default_rng(int(self.np_random.integers(2**63))))
+            if self.trail:
+                self.trail.reset()
+                self.trail.update(self.odometry.pose.x, self.odometry.pose.y)
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
         self.turn_history[:] = 0.0
@@ -248,6 +252,8 @@ class DepthNavEnv(gym.Env):
         hit = self.robot.drive(v, w, self.dt)
         if self.odometry is not None:
             self.odometry.update(before, self.robot.pose)
+            if self.trail:
+                self.trail.update(self.odometry.pose.x, self.odometry.pose.y)
         self.steps += 1
         self.distance += math.hypot(self.robot.pose.x - before.x, self.robot.pose.y - before.y)
         single, too_near = self._observe()
@@ -289,7 +295,7 @@ class DepthNavEnv(gym.Env):
         k = len(self.observation.heading_memory_s)
         low, high = np.concatenate([low, -np.ones(k)]), np.concatenate([high, np.ones(k)])
         if self.pointgoal:
-            low, high = (np.concatenate([a, b]) for a, b in zip((low, high), goal_bounds()))
+            low, high = (np.concatenate([a, b]) for a, b in zip((low, high), goal_bounds(self.observation.trail_sectors)))
         return low.astype(np.float32), high.astype(np.float32)
 
     def privileged_obs(self) -> np.ndarray:
@@ -322,8 +328,13 @@ class DepthNavEnv(gym.Env):
         return obs.astype(np.float32)
 
     def goal_features(self) -> np.ndarray:
-        """Pointgoal: the goal as the policy observes it, from the drifting odometry (pointgoal.py)."""
-        return goal_features(self.goal, self.odometry.pose, self.observation)
+        """Pointgoal: the goal as the policy observes it, from the drifting odometry (pointgoal.py), then the
+        trail's sectors if it has one (runtime/trail.py)."""
+        goal = goal_features(self.goal, self.odometry.pose, self.observation)
+        if not self.trail:
+            return goal
+        pose = self.odometry.pose
+        return np.concatenate([goal, self.trail.features(pose.x, pose.y, pose.yaw)])
 
     def _observe(self) -> tuple[np.ndarray, bool]:
         if self.observation.kind == "ranges":
@@ -428,7 +439,8 @@ class DepthNavEnv(gym.Env):
                 "privileged_history": self.privileged_history.get_state(),
                 "turn_history": [float(w) for w in self.turn_history],
                 "pointgoal": None if not self.pointgoal else {"goal": list(self.goal), "geodesic_m": self.geodesic_m,
-                                                             "odometry": _stringify(self.odometry.get_state())}}
+                                                             "odometry": _stringify(self.odometry.get_state()),
+                                                             "trail": self.trail.get_state() if self.trail else None}}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -442,6 +454,8 @@ class DepthNavEnv(gym.Env):
             self.world.set_goal_point(*self.goal, self.task.goal_radius_m)
             self.odometry = Odometry(self.task, Pose(*state["pose"]), np.random.default_rng())
             self.odometry.set_state(_unstringify(saved["odometry"]))
+            if self.trail:
+                self.trail.set_state(saved["trail"])
         self.robot.set_pose(Pose(*state["pose"]))
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)

@@ -25,6 +25,7 @@ import numpy as np
 from ..config.schema import ObservationConfig, TaskConfig
 from ..runtime.history import goal_features as robot_goal_features
 from ..runtime.history import goal_in_robot_frame
+from ..runtime.trail import Trail
 from ..sim.robot import Pose
 
 GOAL_FEATURES = 3  # scaled distance, cos and sin of the bearing
@@ -88,5 +89,14 @@ def goal_features(goal: tuple[float, float], estimate: Pose, observation: Observ
     return robot_goal_features(*goal_in_robot_frame(goal, estimate.x, estimate.y, estimate.yaw), observation.goal_range_m)
 
 
-def goal_bounds() -> tuple[np.ndarray, np.ndarray]:
-    return np.array([0.0, -1.0, -1.0], np.float32), np.ones(GOAL_FEATURES, np.float32)
+def goal_bounds(trail_sectors: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """The goal's values (distance, cos, sin), then the trail's sectors (each in [0, 1])."""
+    return (np.array([0.0, -1.0, -1.0] + [0.0] * trail_sectors, np.float32),
+            np.ones(GOAL_FEATURES + trail_sectors, np.float32))
+
+
+def make_trail(observation: ObservationConfig) -> Trail | None:
+    """The pointgoal memory the observation asks for (runtime/trail.py), or None."""
+    if not observation.trail_sectors:
+        return None
+    return Trail(observation.trail_sectors, observation.trail_radius_m, observation.trail_spacing_m)

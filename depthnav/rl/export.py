@@ -47,23 +47,27 @@ def prepare_folder(out: Path, force: bool) -> None:
 
 
 def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int, seed: int
-                  ) -> tuple[np.ndarray, np.ndarray | None]:
+                  ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
     """Raw native D455 frames (uint16 mm) from the policy driving in the simulator; for a pointgoal policy also the
-    goal of each frame in the robot frame (metres, x forward, y left, from the env's odometry estimate)."""
+    goal of each frame in the robot frame (metres, x forward, y left, from the env's odometry estimate) and, for
+    one with a trail, the odometry pose of each frame (x, y, yaw)."""
     camera = replace(config.camera, render="native")
     env = EnvSpec(world, camera, config.preprocess, config.task, train=False, observation=config.observation).make()
     obs, _ = env.reset(seed=seed)
-    frames, goals = [], []
+    frames, goals, poses = [], [], []
     for _ in range(count):
         frames.append(np.round(env.last_depth * 1000).clip(0, 65535).astype(np.uint16))
         if env.pointgoal:
-            goals.append(goal_in_robot_frame(env.goal, env.odometry.pose.x, env.odometry.pose.y, env.odometry.pose.yaw))
+            odom = env.odometry.pose
+            goals.append(goal_in_robot_frame(env.goal, odom.x, odom.y, odom.yaw))
+            poses.append((odom.x, odom.y, odom.yaw))
         action = policy.act(torch.from_numpy(obs[None]), deterministic=True)[0][0].numpy()
         obs, _, terminated, truncated, _ = env.step(action)
         if terminated or truncated:
             obs, _ = env.reset()
     env.close()
-    return np.stack(frames), (np.array(goals, np.float32) if goals else None)
+    return (np.stack(frames), np.array(goals, np.float32) if goals else None,
+            np.array(poses, np.float64) if env.trail else None)
 
 
 def export_onnx(actor: torch.nn.Module, shape: tuple[int, ...], path: Path) -> None:
@@ -126,6 +130,11 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
             "frame": "robot: x forward, y left, metres (from the robot's odometry)",
             "features": "min(distance / range_m, 1), cos(bearing), sin(bearing); bearing = atan2(y, x)",
             "range_m": config.observation.goal_range_m, "success_radius_m": config.task.goal_radius_m},
+        # pointgoal memory: then one plane per sector of the odometry breadcrumbs (runtime/trail.py), for which
+        # Navigator.act takes the odometry pose (x, y, yaw) of every frame
+        "trail": None if not config.observation.trail_sectors else {
+            "sectors": config.observation.trail_sectors, "radius_m": config.observation.trail_radius_m,
+            "spacing_m": config.observation.trail_spacing_m, "frame": "odometry: x, y metres, yaw radians"},
         # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off. The arc
         # check (horizon_s) keeps the robot's footprint off the obstacles seen
         "safety": {**dataclasses.asdict(config.safety), "footprint_m": [LENGTH_M, WIDTH_M]},
@@ -144,15 +153,16 @@ def export(checkpoint: Path, out: Path, force: bool = False, int8: bool = True,
     prepare_folder(out, force)
     actor = DeterministicActor(policy).eval()
     shape = policy.input_shape
-    raw, goals = record_frames(config, policy, world, frames, seed)
-    np.savez_compressed(out / "frames.npz", frames=raw, **({"goals": goals} if goals is not None else {}))
+    raw, goals, poses = record_frames(config, policy, world, frames, seed)
+    np.savez_compressed(out / "frames.npz", frames=raw, **({"goals": goals} if goals is not None else {}),
+                        **({"poses": poses} if poses is not None else {}))
     export_onnx(actor, shape, out / "policy.onnx")
     contract = build_contract(config, checkpoint, shape, "policy.onnx")
     write_json(out / CONTRACT, contract)
     nav = Navigator.from_export(out)
     observations = []  # the deploy runtime's own preprocessing, with its own previous commands
     for i, f in enumerate(raw):
-        nav.act(f, None if goals is None else tuple(goals[i]))
+        nav.act(f, None if goals is None else tuple(goals[i]), None if poses is None else tuple(poses[i]))
         observations.append(nav.last_observation)
     observations = np.concatenate(observations)
     err = parity(out / "policy.onnx", actor, observations)

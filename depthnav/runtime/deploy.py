@@ -31,6 +31,7 @@ from .history import History, goal_features, with_action_planes, with_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
 from .safety import SafetyStop
 from .safety import build as build_safety
+from .trail import Trail
 
 CONTRACT = "contract.json"
 CONTRACT_SCHEMA = "depthnav.export"
@@ -84,6 +85,8 @@ class Navigator:
         self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
         self.action_planes = bool(contract.get("action_planes", False))  # contracts before it: frames only
         self.goal_range_m = (contract.get("goal") or {}).get("range_m")  # pointgoal: the goal's planes follow
+        trail = contract.get("trail")  # pointgoal memory: the breadcrumbs' planes follow the goal's
+        self.trail = Trail(trail["sectors"], trail["radius_m"], trail["spacing_m"]) if trail else None
         self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start
         self.last_observation: np.ndarray | None = None
         self.safety = safety_stop(contract, q)
@@ -98,13 +101,19 @@ class Navigator:
         self.command = np.zeros(2, np.float32)
         if self.safety:
             self.safety.reset()
+        if self.trail:
+            self.trail.reset()
 
-    def observe(self, frame: np.ndarray, goal: tuple[float, float] | None = None) -> np.ndarray:
+    def observe(self, frame: np.ndarray, goal: tuple[float, float] | None = None,
+                pose: tuple[float, float, float] | None = None) -> np.ndarray:
         """Check a raw frame, preprocess it and stack it with the recent ones (and the last command's planes, and a
-        pointgoal policy's goal planes, as the contract says) into the model's input (1 x C x 27 x 64)."""
+        pointgoal policy's goal and trail planes, as the contract says) into the model's input (1 x C x 27 x 64)."""
         if self.goal_range_m is not None and (goal is None or len(goal) != 2 or not np.all(np.isfinite(goal))):
             raise FrameError(f"this policy heads for a goal: act(frame, goal) needs the goal as (x forward, y left) "
                              f"metres in the robot frame, got {goal!r}")
+        if self.trail and (pose is None or len(pose) != 3 or not np.all(np.isfinite(pose))):
+            raise FrameError(f"this policy remembers where it has been: act(frame, goal, pose) needs the odometry "
+                             f"pose (x, y metres, yaw radians), got {pose!r}")
         if not isinstance(frame, np.ndarray) or frame.ndim != 2:
             raise FrameError(f"expected a 2-D depth frame (H x W), got shape {getattr(frame, 'shape', None)}")
         if frame.dtype != np.uint16:
@@ -118,15 +127,20 @@ class Navigator:
         if self.action_planes:
             stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
         if self.goal_range_m is not None:
-            stacked = with_planes(stacked, goal_features(float(goal[0]), float(goal[1]), self.goal_range_m))
+            values = goal_features(float(goal[0]), float(goal[1]), self.goal_range_m)
+            if self.trail:
+                self.trail.update(float(pose[0]), float(pose[1]))
+                values = np.concatenate([values, self.trail.features(*(float(v) for v in pose))])
+            stacked = with_planes(stacked, values)
         return stacked[None]
 
-    def act(self, frame: np.ndarray, goal: tuple[float, float] | None = None) -> tuple[float, float]:
+    def act(self, frame: np.ndarray, goal: tuple[float, float] | None = None,
+            pose: tuple[float, float, float] | None = None) -> tuple[float, float]:
         """(v m/s, w rad/s) for one raw frame (and, for a pointgoal policy, the goal in the robot frame: x forward,
-        y left, metres); it is also the next frame's previous command. A refused frame (FrameError) gives no command,
-        so the robot stops: the next frame's previous command is zero."""
+        y left, metres; with a trail also the odometry pose x, y, yaw); it is also the next frame's previous command.
+        A refused frame (FrameError) gives no command, so the robot stops: the next frame's previous command is zero."""
         try:
-            self.last_observation = self.observe(frame, goal)
+            self.last_observation = self.observe(frame, goal, pose)
         except FrameError:
             self.command = np.zeros(2, np.float32)
             raise
@@ -147,8 +161,9 @@ def safety_stop(contract: dict[str, Any], params: PipelineParams) -> SafetyStop 
                         stop.get("footprint_m", (0.0, 0.0)))
 
 
-def load_frames(frames_file: Path) -> tuple[np.ndarray, np.ndarray | None]:
-    """Recorded frames (N x H x W uint16 mm) and, if stored, their goals (N x 2) from a .npz file."""
+def load_frames(frames_file: Path) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
+    """Recorded frames (N x H x W uint16 mm) and, if stored, their goals (N x 2) and odometry poses (N x 3) from a
+    .npz file."""
     problem = not_a_file(frames_file, "a replay file (.npz)")
     if problem:
         raise RunDirError(problem)
@@ -161,10 +176,11 @@ def load_frames(frames_file: Path) -> tuple[np.ndarray, np.ndarray | None]:
     frames = data["frames"]
     if frames.ndim != 3 or len(frames) == 0:
         raise RunDirError(f"{frames_file}: 'frames' must be N x H x W with N >= 1, got shape {frames.shape}")
-    return frames, data["goals"] if "goals" in data else None
+    return frames, data["goals"] if "goals" in data else None, data["poses"] if "poses" in data else None
 
 
-def replay(folder: Path, frames: np.ndarray, goals: np.ndarray | None, source: str) -> tuple[np.ndarray, np.ndarray]:
+def replay(folder: Path, frames: np.ndarray, goals: np.ndarray | None, poses: np.ndarray | None,
+           source: str) -> tuple[np.ndarray, np.ndarray]:
     """Shadow mode: the export on recorded frames (from `source`); returns actions (N x 2) and latency per frame (ms).
     A frame the Navigator refuses (FrameError: all holes, a wrong shape) gets the robot's answer, zero, and a NaN
     latency."""
@@ -174,11 +190,15 @@ def replay(folder: Path, frames: np.ndarray, goals: np.ndarray | None, source: s
     if nav.goal_range_m is not None and (goals is None or goals.shape != (len(frames), 2)):
         raise RunDirError(f"{source}: this export heads for a goal: expected a 'goals' array of N x 2 "
                           "(x forward, y left, metres) beside the frames")
+    if nav.trail and (poses is None or poses.shape != (len(frames), 3)):
+        raise RunDirError(f"{source}: this export remembers its odometry path: expected a 'poses' array of N x 3 "
+                          "(x, y metres, yaw radians) beside the frames")
     actions, latency = [], []
     for i, frame in enumerate(frames):
         t = time.perf_counter()
         try:
-            actions.append(nav.act(frame, None if nav.goal_range_m is None else tuple(goals[i])))
+            actions.append(nav.act(frame, None if nav.goal_range_m is None else tuple(goals[i]),
+                                   None if nav.trail is None else tuple(poses[i])))
             latency.append((time.perf_counter() - t) * 1e3)
         except FrameError:
             actions.append((0.0, 0.0))
