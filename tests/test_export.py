@@ -197,3 +197,19 @@ def test_contract_states_the_grayscale_the_runtime_applies(tmp_path, encoding):
         stated = [min(255.0, 255 * d / g["gray_max_m"]) for d in depths]
     runtime = depth_to_gray(depths, g["gray_max_m"], encoding)
     assert np.allclose(runtime, stated, atol=1e-3)
+
+
+def test_the_onnx_actor_that_drives_eval_and_pick_gives_the_policys_actions(exported):
+    """eval and pick drive the actor's means in ONNX Runtime: act_one's actions, through a pickle (to workers)."""
+    import pickle
+
+    from depthnav.rl.export import OnnxActor
+
+    _, out, _, policy, _ = exported
+    actor = pickle.loads(pickle.dumps(OnnxActor(policy)))
+    rng = np.random.default_rng(0)
+    for _ in range(5):
+        obs = rng.uniform(-1, 1, policy.input_shape).astype(np.float32)
+        assert np.abs(actor.act_one(obs) - policy.act_one(obs)).max() < 1e-5
+    with pytest.raises(ValueError, match="means only"):
+        actor.act_one(obs, deterministic=False)

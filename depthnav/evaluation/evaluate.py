@@ -94,9 +94,11 @@ def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = Fa
                     config: RunConfig | None = None) -> Controller:
     """A controller of `kind`; a learned one gets the safety stop its (possibly overridden) config asks for."""
     from ..envs.baselines import Bug2, GoalFieldExpert, MapPlanner, ReactiveController
+    from ..rl.export import OnnxActor
 
     if kind == "learned":
-        return controller_for(policy, config, stochastic) if config else LearnedController(policy, stochastic)
+        actor = policy if stochastic else OnnxActor(policy)  # the means in ONNX Runtime: the same actions, faster
+        return controller_for(actor, config, stochastic) if config else LearnedController(actor, stochastic)
     if kind == "reactive":
         return ReactiveController(spec.camera, spec.preprocess, spec.task)
     if kind == "expert":

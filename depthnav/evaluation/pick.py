@@ -18,6 +18,7 @@ from ..errors import ConfigError
 from ..rl import checkpoint as ckpt
 from ..files import atomic_write
 from ..rl.checkpoint import load_policy
+from ..rl.export import OnnxActor
 from ..config.world_names import check_world, is_held_out
 from .evaluate import controller_for, eval_spec, evaluate, results_json, summarize
 
@@ -54,8 +55,8 @@ def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: in
         if progress:
             progress(path)
         spec = eval_spec(config, world, time_limit_s, sim)
-        results, timing = evaluate(spec, controller_for(policy, config), episodes, seed,
-                                   workers=workers)
+        # the actor's means in ONNX Runtime: the same episodes as the torch policy, a third faster (docs/results.md)
+        results, timing = evaluate(spec, controller_for(OnnxActor(policy), config), episodes, seed, workers=workers)
         report = summarize(results, {"checkpoint": str(path), "world": world, "seed": seed, "sim": sim,
                                      "overrides": list(overrides), **timing})
         reports.append({**report, "per_episode": results_json(results)})  # every episode, as eval --json writes them

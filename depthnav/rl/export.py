@@ -10,6 +10,7 @@ rate, source checkpoint and its sha256, parity figures) and frames.npz: simulate
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
 import warnings
 from dataclasses import replace
@@ -70,10 +71,35 @@ def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int
             np.array(poses, np.float64) if env.trail else None)
 
 
-def export_onnx(actor: torch.nn.Module, shape: tuple[int, ...], path: Path) -> None:
+class OnnxActor:
+    """A policy's deterministic actor in ONNX Runtime, for driving episodes: the actions of `act_one` (to ~1e-7)
+    at a fifth of the cost at batch 1 (0.10 against 0.55 ms here). Picklable: the model travels as bytes and each
+    process opens its own one-thread session."""
+
+    def __init__(self, policy: ActorCritic):
+        buffer = io.BytesIO()
+        export_onnx(DeterministicActor(policy).eval(), policy.input_shape, buffer)
+        self.model, self.input_shape, self._session = buffer.getvalue(), policy.input_shape, None
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"model": self.model, "input_shape": self.input_shape}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state, _session=None)
+
+    def act_one(self, obs: np.ndarray, deterministic: bool = True) -> np.ndarray:
+        if not deterministic:
+            raise ValueError("OnnxActor drives the Gaussian means only; sample with the torch policy")
+        if self._session is None:
+            self._session = session(self.model)
+        return self._session.run(None, {"obs": obs[None]})[0][0]
+
+
+def export_onnx(actor: torch.nn.Module, shape: tuple[int, ...], path: Path | io.BytesIO) -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # the TorchScript-based exporter warns that it is deprecated
-        torch.onnx.export(actor, (torch.zeros(1, *shape),), str(path), opset_version=17, input_names=["obs"],
+        torch.onnx.export(actor, (torch.zeros(1, *shape),), path if isinstance(path, io.BytesIO) else str(path),
+                          opset_version=17, input_names=["obs"],
                           output_names=["action"], dynamo=False)
 
 

@@ -54,12 +54,14 @@ def read_contract(folder: Path) -> dict[str, Any]:
     return contract
 
 
-def session(model: Path, threads: int = 1) -> ort.InferenceSession:
+def session(model: Path | bytes, threads: int = 1) -> ort.InferenceSession:
+    """An ONNX Runtime session of a model file (or its bytes) on the CPU, sequential, `threads` intra-op threads."""
     options = ort.SessionOptions()
     options.intra_op_num_threads = threads
     options.inter_op_num_threads = 1
     options.execution_mode = ort.ExecutionMode.ORT_SEQUENTIAL
-    return ort.InferenceSession(str(model), options, providers=["CPUExecutionProvider"])
+    return ort.InferenceSession(model if isinstance(model, bytes) else str(model), options,
+                                providers=["CPUExecutionProvider"])
 
 
 class Navigator:
