@@ -23,27 +23,30 @@ test: $(STAMP)
 # The navigating policy (docs/model.md, docs/results.md): three ranges teachers, the best on 200 validation episodes;
 # four two-round DAgger students of it; the best of their eight round files on the same episodes behind the safety
 # stop and arc check is runs/student.pt. Run it again after an interruption: every part resumes.
-TEACHER_SEEDS := 0 1 2
-SEEDS := 0 1 2 3
+# `make train SEED=N` draws another set into runs/seedN/: teachers N..N+2, students N..N+3 (the recipe's spread)
+SEED ?= 0
+RUNS := $(if $(filter 0,$(SEED)),runs,runs/seed$(SEED))
+TEACHER_SEEDS := $(shell seq $(SEED) $$(($(SEED) + 2)))
+SEEDS := $(shell seq $(SEED) $$(($(SEED) + 3)))
 ROUNDS := 0 1
 STOP_M := 0.4
 HORIZON_S := 2.0
 train: $(STAMP)
 	for s in $(TEACHER_SEEDS); do \
-		if grep -qs '"finished": true' runs/teacher-seed$$s/summary.json; then continue; fi; \
-		if test -d runs/teacher-seed$$s; then $(BIN)/depthnav resume runs/teacher-seed$$s || exit 1; \
-		else $(BIN)/depthnav train curricula/teacher-wall.yaml --seed $$s --run-dir runs/teacher-seed$$s || exit 1; fi; \
+		if grep -qs '"finished": true' $(RUNS)/teacher-seed$$s/summary.json; then continue; fi; \
+		if test -d $(RUNS)/teacher-seed$$s; then $(BIN)/depthnav resume $(RUNS)/teacher-seed$$s || exit 1; \
+		else $(BIN)/depthnav train curricula/teacher-wall.yaml --seed $$s --run-dir $(RUNS)/teacher-seed$$s || exit 1; fi; \
 	done
-	test -f runs/teacher.pt || $(BIN)/depthnav pick $(foreach s,$(TEACHER_SEEDS),runs/teacher-seed$(s)/checkpoints/best_validation.pt) \
-		--out runs/teacher.pt --episodes 200 --seed 60 --sim fast --workers 2 --json runs/pick-teacher.json
+	test -f $(RUNS)/teacher.pt || $(BIN)/depthnav pick $(foreach s,$(TEACHER_SEEDS),$(RUNS)/teacher-seed$(s)/checkpoints/best_validation.pt) \
+		--out $(RUNS)/teacher.pt --episodes 200 --seed 60 --sim fast --workers 2 --json $(RUNS)/pick-teacher.json
 	for s in $(SEEDS); do \
-		if test -f runs/student-seed$$s/summary.json; then continue; fi; \
-		if test -f runs/student-seed$$s/config.yaml; then $(BIN)/depthnav resume runs/student-seed$$s || exit 1; \
-		else $(BIN)/depthnav distill curricula/student-early.yaml --seed $$s --run-dir runs/student-seed$$s \
-			--teacher runs/teacher.pt || exit 1; fi; \
+		if test -f $(RUNS)/student-seed$$s/summary.json; then continue; fi; \
+		if test -f $(RUNS)/student-seed$$s/config.yaml; then $(BIN)/depthnav resume $(RUNS)/student-seed$$s || exit 1; \
+		else $(BIN)/depthnav distill curricula/student-early.yaml --seed $$s --run-dir $(RUNS)/student-seed$$s \
+			--teacher $(RUNS)/teacher.pt || exit 1; fi; \
 	done
-	test -f runs/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),$(foreach r,$(ROUNDS),runs/student-seed$(s)/rounds/round$(r).pt)) \
-		--out runs/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json runs/pick.json
+	test -f $(RUNS)/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),$(foreach r,$(ROUNDS),$(RUNS)/student-seed$(s)/rounds/round$(r).pt)) \
+		--out $(RUNS)/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick.json
 
 train-paper: $(STAMP)
 	$(BIN)/depthnav train curricula/paper.yaml
