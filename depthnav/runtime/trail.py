@@ -27,27 +27,37 @@ class Trail:
         self.reset()
 
     def reset(self) -> None:
-        self.crumbs: list[tuple[float, float]] = []
+        self.points = np.zeros((64, 2))  # the crumbs, first `count` rows (grown by doubling)
+        self.count = 0
         self.travelled = 0.0  # since the last crumb
         self.last: tuple[float, float] | None = None
+
+    @property
+    def crumbs(self) -> np.ndarray:
+        return self.points[: self.count]
+
+    def _drop(self, x: float, y: float) -> None:
+        if self.count == len(self.points):
+            self.points = np.concatenate([self.points, np.zeros_like(self.points)])
+        self.points[self.count] = (x, y)
+        self.count += 1
 
     def update(self, x: float, y: float) -> None:
         """The odometry position after a step: a crumb at the start and after every spacing_m of travel."""
         if self.last is None:
-            self.crumbs.append((x, y))
+            self._drop(x, y)
         else:
             self.travelled += math.hypot(x - self.last[0], y - self.last[1])
             if self.travelled >= self.spacing_m:
-                self.crumbs.append((x, y))
+                self._drop(x, y)
                 self.travelled = 0.0
         self.last = (x, y)
 
     def features(self, x: float, y: float, yaw: float) -> np.ndarray:
         """Per sector, the scaled and clipped weight of the crumbs near the pose (x, y, yaw) in [0, 1]."""
         out = np.zeros(self.sectors, np.float64)
-        old = self.crumbs[: len(self.crumbs) - self.skip] if self.skip else self.crumbs
-        if old:
-            pts = np.asarray(old, np.float64)
+        pts = self.points[: max(0, self.count - self.skip)]
+        if len(pts):
             dx, dy = pts[:, 0] - x, pts[:, 1] - y
             d = np.hypot(dx, dy)
             near = d < self.radius_m
@@ -59,10 +69,12 @@ class Trail:
         return np.minimum(out * self.scale, 1.0).astype(np.float32)
 
     def get_state(self) -> dict:
-        return {"crumbs": [list(c) for c in self.crumbs], "travelled": self.travelled,
+        return {"crumbs": self.crumbs.tolist(), "travelled": self.travelled,
                 "last": list(self.last) if self.last else None}
 
     def set_state(self, state: dict) -> None:
-        self.crumbs = [tuple(c) for c in state["crumbs"]]
+        self.reset()
+        for x, y in state["crumbs"]:
+            self._drop(x, y)
         self.travelled = state["travelled"]
         self.last = tuple(state["last"]) if state["last"] else None
