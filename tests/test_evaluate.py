@@ -248,6 +248,15 @@ def test_pick_copies_the_best_on_validation_and_refuses_held_out_worlds(tmp_path
     assert all(torch.equal(a, b) for a, b in zip(safe.state_dict().values(), source.state_dict().values()))
     result = runner.invoke(app, [*args[:3], "--out", str(tmp_path / "y.pt"), *args[5:], "--set", "task.v_max=0.1"])
     assert result.exit_code == 2 and "safety.* KEY=VALUE" in result.output and not (tmp_path / "y.pt").exists()
+    # finalists: the best one of the first round drives one more episode (seed 2), and the pick is made there
+    result = runner.invoke(app, [*args[:3], "--out", str(tmp_path / "f.pt"), *args[5:], "--finalists", "1",
+                                 "--confirm-episodes", "1"])
+    assert result.exit_code == 0, result.output
+    r = json.loads(report.read_text())
+    assert [c["seed"] for c in r["confirmation"]] == [2] and r["confirmation"][0]["episodes"] == 1
+    assert r["picked"] == r["confirmation"][0]["checkpoint"] == str(paths[1])
+    result = runner.invoke(app, [*args[:3], "--out", str(tmp_path / "g.pt"), *args[5:], "--finalists", "2"])
+    assert result.exit_code == 2 and "go together" in result.output and not (tmp_path / "g.pt").exists()
 
 
 def test_the_learned_controller_acts_as_policy_act_without_the_critic():

@@ -250,6 +250,8 @@ def pick(
     time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write every candidate's report and the pick")] = None,
     set_: Annotated[Optional[list[str]], typer.Option("--set", help="a safety stop for every candidate, kept in the copy's config, e.g. safety.stop_m=0.4")] = None,
+    finalists: Annotated[int, typer.Option(min=0, help="the best K drive --confirm-episodes more, and the pick is the best of them there")] = 0,
+    confirm_episodes: Annotated[int, typer.Option(min=0, help="the finalists' further episodes (seeds after the first ones)")] = 0,
 ) -> None:
     """Evaluate candidates on identical validation episodes; copy the best (success, then fewest collisions) to --out."""
     from ..evaluation.pick import pick as run
@@ -257,11 +259,14 @@ def pick(
     check_sim(sim)
     with console.status("picking ..") as status:
         result = run(checkpoints, out, world, episodes, seed, workers, sim, time_limit,
-                     lambda path: status.update(f"evaluating {path} on {episodes} episodes of {world} ..."), set_ or [])
-    for r in result["candidates"]:
-        lo, hi = r["success_ci95"]
-        console.print(f"{r['checkpoint']}: success {r['success_rate']:.1%} ({lo:.1%}-{hi:.1%}), collisions "
-                      f"{r['collision_rate']:.1%}, timeouts {r['timeout_rate']:.1%}", highlight=False)
+                     lambda path: status.update(f"evaluating {path} on {world} ..."), set_ or [],
+                     finalists, confirm_episodes)
+    for stage in ("candidates", "confirmation"):
+        for r in result[stage]:
+            lo, hi = r["success_ci95"]
+            console.print(f"{'confirmed ' if stage == 'confirmation' else ''}{r['checkpoint']}: success "
+                          f"{r['success_rate']:.1%} ({lo:.1%}-{hi:.1%}) of {r['episodes']}, collisions "
+                          f"{r['collision_rate']:.1%}, timeouts {r['timeout_rate']:.1%}", highlight=False)
     console.print(f"picked {result['picked']} -> {out}", highlight=False)
     if json_path:
         write_json(json_path, result)

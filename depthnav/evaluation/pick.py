@@ -40,27 +40,48 @@ def with_safety(config: RunConfig, overrides: list[str]) -> RunConfig:
 
 
 def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: int, workers: int, sim: str,
-         time_limit_s: float, progress: Callable[[Path], None] | None = None, overrides: list[str] = ()
-         ) -> dict[str, Any]:
-    """Evaluate each checkpoint on the same episodes, copy the best to `out` atomically; the reports and the pick."""
+         time_limit_s: float, progress: Callable[[Path], None] | None = None, overrides: list[str] = (),
+         finalists: int = 0, confirm_episodes: int = 0) -> dict[str, Any]:
+    """Evaluate each checkpoint on the same episodes, copy the best to `out` atomically; the reports and the pick.
+    With finalists K and confirm_episodes N, the best K drive N further episodes (seeds after the first ones) and
+    the pick is the best of them there: the first round's winner of many is an optimistic draw, the confirmation
+    an independent one."""
     check_pick_world(world)
     if out.resolve() in {c.resolve() for c in checkpoints}:
         raise ConfigError(f"--out {out}: is one of the candidates; pick writes a new file")
+    if bool(finalists) != bool(confirm_episodes):
+        raise ConfigError("--finalists and --confirm-episodes go together (the finalists drive the confirmation)")
     loaded = []  # every file and override checked before any episode runs
     for path in checkpoints:
         policy, config, _ = load_policy(path)
         loaded.append((path, policy, with_safety(config, list(overrides))))
-    reports = []
-    for path, policy, config in loaded:
+
+    def run(i: int, first_seed: int, n: int) -> dict[str, Any]:
+        path, policy, config = loaded[i]
         if progress:
             progress(path)
         spec = eval_spec(config, world, time_limit_s, sim)
         # the actor's means in ONNX Runtime: the same episodes as the torch policy, a third faster (docs/results.md)
-        results, timing = evaluate(spec, controller_for(OnnxActor(policy), config), episodes, seed, workers=workers)
-        report = summarize(results, {"checkpoint": str(path), "world": world, "seed": seed, "sim": sim,
+        results, timing = evaluate(spec, controller_for(OnnxActor(policy), config), n, first_seed, workers=workers)
+        report = summarize(results, {"checkpoint": str(path), "world": world, "seed": first_seed, "sim": sim,
                                      "overrides": list(overrides), **timing})
-        reports.append({**report, "per_episode": results_json(results)})  # every episode, as eval --json writes them
-    best = min(range(len(reports)), key=lambda i: (-reports[i]["success_rate"], reports[i]["collision_rate"], i))
+        return {**report, "per_episode": results_json(results)}  # every episode, as eval --json writes them
+
+    def ranked(reports: list[dict[str, Any]], among: list[int]) -> list[int]:
+        """Candidates `among` (reports[k] is among[k]'s), best first: success, then fewest collisions, then order."""
+        pairs = sorted(zip(among, reports), key=lambda p: (-p[1]["success_rate"], p[1]["collision_rate"], p[0]))
+        return [i for i, _ in pairs]
+
+    everyone = list(range(len(loaded)))
+    reports = [run(i, seed, episodes) for i in everyone]
+    order = ranked(reports, everyone)
+    confirmation: list[dict[str, Any]] = []
+    if finalists:
+        top = order[:finalists]
+        confirmation = [run(i, seed + episodes, confirm_episodes) for i in top]
+        best = ranked(confirmation, top)[0]
+    else:
+        best = order[0]
     if overrides:
         data = {k: v for k, v in ckpt.load(checkpoints[best]).items() if k not in ("schema", "version", "versions")}
         ckpt.save(out, {**data, "config": to_dict(loaded[best][2])})
@@ -68,4 +89,5 @@ def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: in
         data = checkpoints[best].read_bytes()
         atomic_write(out, lambda f: f.write(data))
     return {"world": world, "episodes": episodes, "seed": seed, "picked": str(checkpoints[best]), "out": str(out),
-            "overrides": list(overrides), "candidates": reports}
+            "overrides": list(overrides), "candidates": reports, "finalists": finalists,
+            "confirm_episodes": confirm_episodes, "confirmation": confirmation}
