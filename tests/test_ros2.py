@@ -320,18 +320,27 @@ def test_a_pointgoal_export_drives_evals_episodes_from_goal_pose_and_odom(tmp_pa
 
 
 def test_without_lockstep_the_world_steps_at_the_control_rate_of_wall_time(exported, tmp_path):
-    """10 Hz of wall clock with the newest command, as on a robot: a 3 s episode takes about 3 s and ends on time."""
+    """10 Hz of wall clock with the newest command, as on a robot: a 3 s episode takes about 3 s and ends on time;
+    with camera.render=native the frames are the D455's 640x360."""
     domain = next(DOMAINS)
     driver = depthnav(domain, "ros2", "drive", "--export", str(exported))
+    peer = Peer(domain)
+    shapes = set()
+    peer.node.create_subscription(Image, "/camera/depth/image_rect_raw", lambda m: shapes.add((m.width, m.height)),
+                                  qos_profile_sensor_data)
     try:
         started = time.monotonic()
-        sim = subprocess.run([sys.executable, "-m", "depthnav.cli", "ros2", "sim", "--sim", "fast", "--episodes", "1",
-                              "--time-limit", "3", "--json", str(tmp_path / "r.json")], env=ros_env(domain),
-                             capture_output=True, text=True, timeout=120)
+        sim = depthnav(domain, "ros2", "sim", "--sim", "fast", "--episodes", "1", "--time-limit", "3",
+                       "--set", "camera.render=native", "--json", str(tmp_path / "r.json"))
+        while sim.poll() is None:
+            peer.spin(0.1)
         took = time.monotonic() - started
+        _, errs = sim.communicate()
     finally:
+        peer.close()
         stop(driver)
-    assert sim.returncode == 0, sim.stderr
+    assert sim.returncode == 0, errs
+    assert shapes == {(640, 360)}
     episode = json.loads((tmp_path / "r.json").read_text())["per_episode"][0]
     assert episode["outcome"] == "timeout" and episode["steps"] == 30 and episode["path_length_m"] > 0  # it drove
     assert took > 3.0

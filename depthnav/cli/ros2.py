@@ -79,6 +79,7 @@ def sim(
     reset_service: Annotated[str, typer.Option(help="the driver's reset service, called before each episode ('' for none)")] = "/depthnav_drive/reset",
     command_timeout: Annotated[float, typer.Option(min=0.1, help="lockstep: seconds to wait for a frame's command")] = 10.0,
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write eval's report as JSON")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="as eval's: e.g. camera.render=native for 640x360 frames")] = None,
 ) -> None:
     """The simulator as a ROS 2 node: frames, odometry and clock out, cmd_vel in, eval's episodes and report."""
     _need_ros()
@@ -95,7 +96,7 @@ def sim(
     check_world(world)
     source = checkpoint or ev.default_checkpoint()
     _, config, _ = load_policy(source)
-    overrides = task_overrides(task, None)
+    overrides = list(set_ or []) + task_overrides(task, None)
     if overrides:
         config = ev.override(config, overrides)
     spec = ev.eval_spec(config, world, time_limit, sim_)

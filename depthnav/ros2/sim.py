@@ -81,9 +81,9 @@ class Bridge:
 
     def on_command(self, msg) -> None:
         twist = msg if self.params.twist else msg.twist
-        key = None if self.params.twist else stamp_key(msg.header.stamp)
-        self.commands.append((key, (float(twist.linear.x), float(twist.angular.z))))
-        self.latest = self.commands[-1][1]
+        self.latest = (float(twist.linear.x), float(twist.angular.z))
+        if self.lockstep:  # kept until the frame's own command is found (wall time only needs the newest)
+            self.commands.append((None if self.params.twist else stamp_key(msg.header.stamp), self.latest))
 
     def spin_until(self, done: Callable[[], bool], timeout_s: float, waiting_for: str) -> None:
         import rclpy
