@@ -41,6 +41,7 @@ from ..errors import CheckpointError, RunDirError
 from ..files import atomic_write, write_json, write_text
 from . import checkpoint as ckpt
 from .curves import distill_curve
+from .export import OnnxActor
 from .policy import ActorCritic
 
 
@@ -150,8 +151,8 @@ def _env(config: DistillConfig, world: str, teacher, train: bool):
 def _validate(config: DistillConfig, student: ActorCritic, student_config: RunConfig) -> list[str]:
     """Outcomes of the student on the validation episodes (seeds 0.., deterministic, the same every round)."""
     spec = eval_spec(student_config, config.validation_world, config.validation_time_s, config.sim)
-    results, _ = evaluate(spec, controller_for(student, student_config), config.validation_episodes,
-                          seed=0, workers=config.workers)
+    results, _ = evaluate(spec, controller_for(OnnxActor(student), student_config), config.validation_episodes,
+                          seed=0, workers=config.workers)  # the actor's means in ONNX Runtime, as eval drives them
     return [r.outcome for r in results]
 
 

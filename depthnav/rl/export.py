@@ -77,8 +77,11 @@ class OnnxActor:
     process opens its own one-thread session."""
 
     def __init__(self, policy: ActorCritic):
-        buffer = io.BytesIO()
-        export_onnx(DeterministicActor(policy).eval(), policy.input_shape, buffer)
+        buffer, training = io.BytesIO(), policy.training
+        try:
+            export_onnx(DeterministicActor(policy).eval(), policy.input_shape, buffer)
+        finally:
+            policy.train(training)  # a policy in training (a validation check) goes on as it was
         self.model, self.input_shape, self._session = buffer.getvalue(), policy.input_shape, None
 
     def __getstate__(self) -> dict[str, Any]:

@@ -28,6 +28,7 @@ from ..errors import CheckpointError, RunDirError, WriteFailed
 from ..files import write_json
 from . import checkpoint as ckpt
 from .curves import learning_curve
+from .export import OnnxActor
 from .policy import ActorCritic
 from .ppo import RolloutBuffer, UpdateStats, compute_gae, make_optimizer, ppo_update
 
@@ -255,7 +256,8 @@ class Trainer:
         spec = eval_spec(self.config, target.world, target.time_limit_s, stage.sim)
         # the rollout workers wait meanwhile, so the episodes go to as many processes (the same results as one;
         # a teacher's 30-episode check on 2 cores: 18.4 -> 13.2 s, process start included)
-        results, _ = evaluate(spec, controller_for(self.policy, self.config), target.episodes,
+        # the actor's means in ONNX Runtime: the torch policy's episodes, faster (docs/results.md section 7)
+        results, _ = evaluate(spec, controller_for(OnnxActor(self.policy), self.config), target.episodes,
                               seed=0, workers=min(self.workers, target.episodes))
         pr.validation = float(np.mean([r.outcome == "success" for r in results]))
         self.write_row({"kind": "validation", "stage": stage.name, "update": pr.update, "step": pr.step,
