@@ -343,6 +343,7 @@ def test_without_lockstep_the_world_steps_at_the_control_rate_of_wall_time(expor
     assert shapes == {(640, 360)}
     episode = json.loads((tmp_path / "r.json").read_text())["per_episode"][0]
     assert episode["outcome"] == "timeout" and episode["steps"] == 30 and episode["path_length_m"] > 0  # it drove
+    assert 0 < json.loads((tmp_path / "r.json").read_text())["decision_ms_p50"] < 100  # frame out, command back
     assert took > 3.0
 
 

@@ -51,6 +51,7 @@ def drive(
 ) -> None:
     """Drive with an exported policy: depth image in, velocity command out, zero when frames stop and on exit."""
     _need_ros()
+    ros_args = _ros_args(ctx)
     from ..runtime.deploy import read_contract
     from ..ros2.drive import DriveParams, run
 
@@ -58,7 +59,7 @@ def drive(
     params = DriveParams(image_topic=image_topic, cmd_topic=cmd_topic, status_topic=status_topic,
                          goal_topic=goal_topic, odom_topic=odom_topic, watchdog_s=watchdog, twist=twist,
                          status_hz=status_hz)
-    run(export, params, _ros_args(ctx), sim_time)
+    run(export, params, ros_args, sim_time)
 
 
 @ros2_app.command(context_settings=EXTRA)
@@ -83,6 +84,7 @@ def sim(
 ) -> None:
     """The simulator as a ROS 2 node: frames, odometry and clock out, cmd_vel in, eval's episodes and report."""
     _need_ros()
+    ros_args = _ros_args(ctx)
     import time
 
     import numpy as np
@@ -107,9 +109,9 @@ def sim(
     def ended(r) -> None:
         console.print(f"seed {r.seed}: {r.outcome} after {r.steps} steps ({r.path_length_m:.1f} m)", highlight=False)
 
-    results, round_trip = run(spec, list(range(seed, seed + episodes)), params, lockstep, _ros_args(ctx), ended)
+    results, round_trip = run(spec, list(range(seed, seed + episodes)), params, lockstep, ros_args, ended)
     wall = time.perf_counter() - started
-    ms = np.array(round_trip or [0.0])  # lockstep: frame out to command back, the driver's whole decision
+    ms = np.array(round_trip or [0.0])  # frame out to its command back: the driver's whole decision, and DDS
     report = ev.summarize(results, {"policy": "ros2", "checkpoint": str(source), "world": world, "seed": seed,
                                     "time_limit_s": time_limit, "stochastic": False, "sim": sim_, "task": spec.task.kind,
                                     "overrides": overrides, "lockstep": lockstep,
@@ -133,7 +135,8 @@ def record(
 ) -> None:
     """Record a depth topic into a rosbag2, for `depthnav eval --replay BAG --export DIR`."""
     _need_ros()
+    ros_args = _ros_args(ctx)
     from ..ros2.bag import record as run
 
-    count = run(out, topic, frames, timeout, _ros_args(ctx), mcap)
+    count = run(out, topic, frames, timeout, ros_args, mcap)
     console.print(f"recorded {count} frames of {topic} -> {out}", highlight=False)

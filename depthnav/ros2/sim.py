@@ -77,11 +77,15 @@ class Bridge:
         self.commands: list[tuple[tuple[int, int] | None, tuple[float, float]]] = []
         self.latest = (0.0, 0.0)
         self.next_tick = time.monotonic()
-        self.round_trip_ms: list[float] = []  # lockstep: frame out to its command back
+        self.round_trip_ms: list[float] = []  # frame out to its command back (plain Twist: lockstep only)
+        self.sent: tuple[tuple[int, int] | None, float] = (None, 0.0)  # the newest frame's stamp and send time
 
     def on_command(self, msg) -> None:
         twist = msg if self.params.twist else msg.twist
         self.latest = (float(twist.linear.x), float(twist.angular.z))
+        if not self.lockstep and not self.params.twist and stamp_key(msg.header.stamp) == self.sent[0]:
+            self.round_trip_ms.append((time.perf_counter() - self.sent[1]) * 1e3)  # the newest frame's answer
+            self.sent = (None, 0.0)
         if self.lockstep:  # kept until the frame's own command is found (wall time only needs the newest)
             self.commands.append((None if self.params.twist else stamp_key(msg.header.stamp), self.latest))
 
@@ -125,6 +129,7 @@ class Bridge:
 
     def act(self, obs: np.ndarray, env: DepthNavEnv) -> np.ndarray:
         stamp, sent = self.stamp(), time.perf_counter()
+        self.sent = (stamp_key(stamp), sent)
         self.publish_step(env, stamp)
         if self.lockstep:
             command = self.wait_command(env, stamp)
