@@ -164,7 +164,7 @@ def eval_(
     checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/student.pt, else checkpoints/paper.pt)")] = None,
     episodes: Annotated[int, typer.Option(min=1, help="episodes (identical spawns for every policy)")] = 50,
     seed: Annotated[int, typer.Option(help="episode i uses seed + i")] = 10_000,
-    policy: Annotated[str, typer.Option(help="learned | reactive | map | expert (the map planner's cost-to-go field, the DAgger expert) | bug2 (pointgoal)")] = "learned",
+    policy: Annotated[str, typer.Option(help="learned | reactive | map | expert (the map planner's cost-to-go field, the DAgger expert) | bug2, depthmap (pointgoal)")] = "learned",
     stochastic: Annotated[bool, typer.Option(help="sample actions instead of using the means")] = False,
     time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write the report as JSON")] = None,
@@ -185,8 +185,9 @@ def eval_(
     from ..rl.checkpoint import load_policy
     from ..config.world_names import check_world
 
-    if policy not in ("learned", "reactive", "map", "expert", "bug2"):
-        raise typer.BadParameter(f"expected learned, reactive, map, expert or bug2, got '{policy}'", param_hint="--policy")
+    if policy not in ("learned", "reactive", "map", "expert", "bug2", "depthmap"):
+        raise typer.BadParameter(f"expected learned, reactive, map, expert, bug2 or depthmap, got '{policy}'",
+                                 param_hint="--policy")
     check_sim(sim)
     check_world(world)  # unknown world: a clear error before anything runs
     model, config, source = None, None, None
@@ -201,8 +202,8 @@ def eval_(
         raise ConfigError(f"--task {config.task.kind}: {source} was trained for {trained_for}, its input has "
                           f"{'no' if trained_for == 'roam' else 'a'} goal")
     spec = ev.eval_spec(config, world, time_limit, sim)
-    if policy == "bug2" and spec.task.kind != "pointgoal":
-        raise ConfigError("--policy bug2 heads for a goal: it needs --task pointgoal")
+    if policy in ("bug2", "depthmap") and spec.task.kind != "pointgoal":
+        raise ConfigError(f"--policy {policy} heads for a goal: it needs --task pointgoal")
     controller = ev.make_controller(policy, spec, model, stochastic, config)
     recorder = None
     if video is not None:

@@ -249,8 +249,19 @@ class ObservationConfig:
     trail_sectors: int = 0
     trail_radius_m: float = 3.0
     trail_spacing_m: float = 0.25
+    # pointgoal memory as a map (runtime/goalmap.py): the goal input becomes the point goal_map_lookahead_m down
+    # the way to the goal on a map of what the camera has seen out to goal_map_reach_m (unseen floor counted
+    # free), replanned every goal_map_replan_steps; 0: the goal itself
+    goal_map_lookahead_m: float = 0.0
+    goal_map_reach_m: float = 3.0
+    goal_map_replan_steps: int = 10
 
     def __post_init__(self) -> None:
+        check(0 <= self.goal_map_lookahead_m <= 5, "goal_map_lookahead_m",
+              f"must be in [0, 5] m (0: off), got {self.goal_map_lookahead_m}")
+        check(0.5 <= self.goal_map_reach_m <= 6, "goal_map_reach_m", f"must be in [0.5, 6] m, got {self.goal_map_reach_m}")
+        check(1 <= self.goal_map_replan_steps <= 50, "goal_map_replan_steps",
+              f"must be in [1, 50] steps, got {self.goal_map_replan_steps}")
         check(1 <= self.goal_range_m <= 100, "goal_range_m", f"must be in [1, 100] m, got {self.goal_range_m}")
         check(0 <= self.trail_sectors <= 16, "trail_sectors", f"must be in [0, 16], got {self.trail_sectors}")
         check(0.5 <= self.trail_radius_m <= 10, "trail_radius_m", f"must be in [0.5, 10] m, got {self.trail_radius_m}")
@@ -457,6 +468,8 @@ class RunConfig:
         check(len(self.stages) >= 1, "stages", "needs at least one stage")
         check(self.observation.trail_sectors == 0 or self.task.kind == "pointgoal", "observation.trail_sectors",
               "is pointgoal memory (from odometry): it needs task.kind pointgoal")
+        check(self.observation.goal_map_lookahead_m == 0 or self.task.kind == "pointgoal",
+              "observation.goal_map_lookahead_m", "plans the way to a goal: it needs task.kind pointgoal")
         check(self.safety.stop_m == 0 or self.observation.kind == "depth", "safety.stop_m",
               "reads the depth frame: a ranges teacher has none (0: off)")
         rows = round(self.camera.height * (self.preprocess.scale if self.preprocess.resize else 1))

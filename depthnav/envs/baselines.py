@@ -10,6 +10,8 @@
 - GoalFieldExpert: the same map and cost as a cost-to-go field, so it answers from any pose (DAgger's
   expert, `teacher: expert`); not a baseline for the table.
 - Bug2 (pointgoal): the classic mapless goal-reacher on the depth frame and the drifting odometry.
+- DepthMapPursuit (pointgoal): no learning; the map the depth frames build (runtime/goalmap.py) and pure pursuit of
+  its subgoal: what the map alone does, the learned policy's part left out.
 """
 
 from __future__ import annotations
@@ -290,3 +292,27 @@ class Bug2:
         if length < 1e-6:
             return True
         return abs((gx - sx) * (sy - pose.y) - (sx - pose.x) * (gy - sy)) / length < tolerance_m
+
+
+class DepthMapPursuit:
+    """Pointgoal without learning on what a depth student has (the frame, the drifting odometry): the map of the
+    frames seen (runtime/goalmap.py) and pure pursuit of the point lookahead_m down its way to the goal."""
+
+    name = "depthmap"
+
+    def __init__(self, camera: CameraConfig, preprocess: PreprocessConfig, task: TaskConfig,
+                 lookahead_m: float = 1.0):
+        from ..runtime.goalmap import FrameMapper, GoalMap
+        from ..sim.camera import contract_camera
+
+        self.task = task
+        self.mapper = FrameMapper(GoalMap(lookahead_m), pipeline_params(camera, preprocess), contract_camera(camera))
+
+    def reset(self, env) -> None:
+        pose = env.odometry.pose
+        self.mapper.map.reset(pose.x, pose.y)
+
+    def act(self, obs: np.ndarray, env) -> np.ndarray:
+        pose = env.odometry.pose
+        self.mapper.update(obs[0], pose.x, pose.y, pose.yaw)
+        return pursue(pose, self.mapper.map.subgoal(env.goal, pose.x, pose.y), self.task)

@@ -37,17 +37,18 @@ import numpy as np
 from ..config.schema import CameraConfig, GeneratorConfig, ObservationConfig, PreprocessConfig, TaskConfig
 from ..config.world_names import is_training, split_of
 from ..errors import ConfigError
+from ..runtime.goalmap import FrameMapper
 from ..runtime.history import History, scaled_command, with_action_planes, with_planes
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..runtime.safety import floor_depth
-from ..sim.camera import DepthCamera, apply_artefacts, render_size
+from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size
 from ..sim.fastsim import FastCamera, FastRobot, nearest_class
 from ..sim.quiet_pybullet import p
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
 from ..sim.worldgen import generate
 from ..sim.worlds import MAP_RES_M, WALL, World, WorldSpec, clearance_map, load_world_spec
-from .pointgoal import Odometry, choose_goal, goal_bounds, goal_features, make_trail
+from .pointgoal import Odometry, choose_goal, goal_bounds, goal_features, make_goal_map, make_trail
 
 SIMS = ("pybullet", "fast")  # the simulation backends: PyBullet (the reference) and fastsim.py (ray casting)
 SPAWN_CLEARANCE_M = RADIUS_M + 0.2  # spawn well clear, so the depth rule cannot fire on the first frame
@@ -94,6 +95,8 @@ class DepthNavEnv(gym.Env):
         self.goal: tuple[float, float] | None = None
         self.odometry: Odometry | None = None
         self.trail = make_trail(self.observation) if self.pointgoal else None  # where the odometry has been
+        self.goal_map = make_goal_map(self.observation) if self.pointgoal else None  # what the camera has seen
+        self.goal_input: tuple[float, float] | None = None  # the goal, or the goal map's subgoal (odometry frame)
         self.geodesic_m: float | None = None  # pointgoal: the shortest path from the spawn to the goal disk (SPL's l)
         self.client = p.connect(p.DIRECT) if sim == "pybullet" else None  # the fast backend needs no PyBullet
         self.split = split_of(world)  # procedural:<split>, else None
@@ -102,6 +105,8 @@ class DepthNavEnv(gym.Env):
         self._build(generate(self.generator, self.split, 0) if self.split else load_world_spec(world))
         self.pipeline = Pipeline(pipeline_params(self.camera_config, self.preprocess_config))
         self.range_sensor = RangeSensor(self.observation, self.camera_config)
+        if self.goal_map and self.observation.kind == "depth":  # the map from the frames, as on the robot
+            self.frame_mapper = FrameMapper(self.goal_map, self.pipeline.params, contract_camera(self.camera_config))
         obs_cfg = self.observation
         self.history = History(obs_cfg.history, obs_cfg.history_stride)
         # privileged=True (distillation) keeps the teacher's stacked observation beside a depth env's own
@@ -219,6 +224,8 @@ class DepthNavEnv(gym.Env):
             if self.trail:
                 self.trail.reset()
                 self.trail.update(self.odometry.pose.x, self.odometry.pose.y)
+            if self.goal_map:
+                self.goal_map.reset(self.odometry.pose.x, self.odometry.pose.y)
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
         self.turn_history[:] = 0.0
@@ -330,7 +337,7 @@ class DepthNavEnv(gym.Env):
     def goal_features(self) -> np.ndarray:
         """Pointgoal: the goal as the policy observes it, from the drifting odometry (pointgoal.py), then the
         trail's sectors if it has one (runtime/trail.py)."""
-        goal = goal_features(self.goal, self.odometry.pose, self.observation)
+        goal = goal_features(self.goal_input, self.odometry.pose, self.observation)
         if not self.trail:
             return goal
         pose = self.odometry.pose
@@ -341,15 +348,34 @@ class DepthNavEnv(gym.Env):
             ranges = self.range_sensor.read(self.world.occupancy, self.robot.pose)
             near = np.count_nonzero(self.range_sensor.planar(ranges) <= self.touch_depth_m)
             too_near = self.task.depth_rule and near > self.task.depth_rule_fraction * ranges.size
+            if self.pointgoal:
+                self._aim(ranges=ranges)
             return self._privileged_single(ranges), bool(too_near)
         clean, mask = self.camera.render(self.robot.pose)
         depth = apply_artefacts(clean, mask, self.camera.special, self.episode_camera, self.np_random)
         self.last_clean, self.last_depth = clean, depth
         obs = self.pipeline(depth, self.np_random, train=self.train)
+        if self.pointgoal:
+            self._aim(frame=obs[0])
         too_near = False
         if self.task.depth_rule:
             too_near = np.count_nonzero(clean <= self.touch_depth_m) > self.task.depth_rule_fraction * clean.size
         return obs, bool(too_near)
+
+    def _aim(self, ranges: np.ndarray | None = None, frame: np.ndarray | None = None) -> None:
+        """Pointgoal: what the goal input points at this step: the goal, or with a goal map the subgoal on the map
+        this step's view (a teacher's ranges, else the frame) has added to, all from the odometry estimate."""
+        pose = self.odometry.pose
+        if not self.goal_map:
+            self.goal_input = self.goal
+            return
+        if frame is not None:
+            self.frame_mapper.update(frame, pose.x, pose.y, pose.yaw)
+        else:
+            sensor = self.range_sensor
+            cx, cy = pose.x + sensor.mount_forward * math.cos(pose.yaw), pose.y + sensor.mount_forward * math.sin(pose.yaw)
+            self.goal_map.add_rays(cx, cy, pose.yaw, sensor.angles, ranges.astype(np.float64), ranges < sensor.max_range)
+        self.goal_input = self.goal_map.subgoal(self.goal, pose.x, pose.y)
 
     def _stack(self, single: np.ndarray, fresh: bool) -> np.ndarray:
         """The policy's observation from this step's single one (history.py); also the teacher's, if kept."""
@@ -440,7 +466,9 @@ class DepthNavEnv(gym.Env):
                 "turn_history": [float(w) for w in self.turn_history],
                 "pointgoal": None if not self.pointgoal else {"goal": list(self.goal), "geodesic_m": self.geodesic_m,
                                                              "odometry": _stringify(self.odometry.get_state()),
-                                                             "trail": self.trail.get_state() if self.trail else None}}
+                                                             "trail": self.trail.get_state() if self.trail else None,
+                                                             "goal_map": self.goal_map.get_state() if self.goal_map else None,
+                                                             "goal_input": list(self.goal_input)}}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -456,6 +484,9 @@ class DepthNavEnv(gym.Env):
             self.odometry.set_state(_unstringify(saved["odometry"]))
             if self.trail:
                 self.trail.set_state(saved["trail"])
+            if self.goal_map:
+                self.goal_map.set_state(saved["goal_map"])
+            self.goal_input = tuple(saved.get("goal_input", self.goal))
         self.robot.set_pose(Pose(*state["pose"]))
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)

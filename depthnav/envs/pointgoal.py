@@ -25,6 +25,7 @@ import numpy as np
 from ..config.schema import ObservationConfig, TaskConfig
 from ..runtime.history import goal_features as robot_goal_features
 from ..runtime.history import goal_in_robot_frame
+from ..runtime.goalmap import GoalMap
 from ..runtime.trail import Trail
 from ..sim.robot import Pose
 
@@ -100,3 +101,11 @@ def make_trail(observation: ObservationConfig) -> Trail | None:
     if not observation.trail_sectors:
         return None
     return Trail(observation.trail_sectors, observation.trail_radius_m, observation.trail_spacing_m)
+
+
+def make_goal_map(observation: ObservationConfig) -> GoalMap | None:
+    """The map the observation plans the goal's way on (runtime/goalmap.py), or None."""
+    if not observation.goal_map_lookahead_m:
+        return None
+    return GoalMap(observation.goal_map_lookahead_m, reach_m=observation.goal_map_reach_m,
+                   replan_steps=observation.goal_map_replan_steps)

@@ -82,18 +82,20 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
 
 
 def override(config: RunConfig | None, items: list[str]) -> RunConfig:
-    """Eval-time --set overrides of the sensor, pipeline, task or safety stop (never the network)."""
+    """Eval-time --set overrides of the sensor, pipeline, task, safety stop or goal map (never the network)."""
     from ..config.strictyaml import apply_overrides, build, to_dict
 
     data = to_dict(config) if config else {"stages": [{"name": "eval", "world": "maze", "max_steps": 1}]}
-    apply_overrides(data, items, "--set", sections=("camera", "preprocess", "task", "safety"))
+    planner = [item for item in items if item.startswith("observation.goal_map_")]  # what the goal input points at
+    apply_overrides(data, planner, "--set", sections=("observation",))
+    apply_overrides(data, [i for i in items if i not in planner], "--set", sections=("camera", "preprocess", "task", "safety"))
     return build(RunConfig, data, "--set")
 
 
 def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = False,
                     config: RunConfig | None = None) -> Controller:
     """A controller of `kind`; a learned one gets the safety stop its (possibly overridden) config asks for."""
-    from ..envs.baselines import Bug2, GoalFieldExpert, MapPlanner, ReactiveController
+    from ..envs.baselines import Bug2, DepthMapPursuit, GoalFieldExpert, MapPlanner, ReactiveController
     from ..rl.export import OnnxActor
 
     if kind == "learned":
@@ -105,6 +107,8 @@ def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = Fa
         return GoalFieldExpert(spec.task)
     if kind == "bug2":
         return Bug2(spec.camera, spec.preprocess, spec.task)
+    if kind == "depthmap":
+        return DepthMapPursuit(spec.camera, spec.preprocess, spec.task)
     return MapPlanner(spec.task)
 
 

@@ -51,7 +51,7 @@ def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int
                   ) -> tuple[np.ndarray, np.ndarray | None, np.ndarray | None]:
     """Raw native D455 frames (uint16 mm) from the policy driving in the simulator; for a pointgoal policy also the
     goal of each frame in the robot frame (metres, x forward, y left, from the env's odometry estimate) and, for
-    one with a trail, the odometry pose of each frame (x, y, yaw)."""
+    one with a trail or a goal map, the odometry pose of each frame (x, y, yaw)."""
     camera = replace(config.camera, render="native")
     env = EnvSpec(world, camera, config.preprocess, config.task, train=False, observation=config.observation).make()
     obs, _ = env.reset(seed=seed)
@@ -68,7 +68,7 @@ def record_frames(config: RunConfig, policy: ActorCritic, world: str, count: int
             obs, _ = env.reset()
     env.close()
     return (np.stack(frames), np.array(goals, np.float32) if goals else None,
-            np.array(poses, np.float64) if env.trail else None)
+            np.array(poses, np.float64) if env.trail or env.goal_map else None)
 
 
 class OnnxActor:
@@ -164,6 +164,11 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "trail": None if not config.observation.trail_sectors else {
             "sectors": config.observation.trail_sectors, "radius_m": config.observation.trail_radius_m,
             "spacing_m": config.observation.trail_spacing_m, "frame": "odometry: x, y metres, yaw radians"},
+        # pointgoal memory as a map (runtime/goalmap.py): the goal's planes hold the point lookahead_m down the way
+        # to the goal on a map of the frames seen, for which Navigator.act takes the odometry pose of every frame
+        "goal_map": None if not config.observation.goal_map_lookahead_m else {
+            "lookahead_m": config.observation.goal_map_lookahead_m, "reach_m": config.observation.goal_map_reach_m,
+            "replan_steps": config.observation.goal_map_replan_steps, "frame": "odometry: x, y metres, yaw radians"},
         # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off. The arc
         # check (horizon_s) keeps the robot's footprint off the obstacles seen
         "safety": {**dataclasses.asdict(config.safety), "footprint_m": [LENGTH_M, WIDTH_M]},

@@ -145,7 +145,7 @@ class DriveNode:
             else:
                 started = time.perf_counter()
                 fired = self.nav.safety.fired + self.nav.safety.guarded if self.nav.safety else 0
-                command = self.nav.act(frame, goal, self.odom[1:] if self.nav.trail else None)
+                command = self.nav.act(frame, goal, self.odom[1:] if self.nav.needs_pose else None)
                 self.decisions.append((time.perf_counter() - started) * 1e3)
                 self.safety_acting = bool(self.nav.safety) and self.nav.safety.fired + self.nav.safety.guarded > fired
             self.last_usable = self.node.get_clock().now()

@@ -27,7 +27,8 @@ import numpy as np
 import onnxruntime as ort
 
 from ..errors import FrameError, RunDirError, not_a_file
-from .history import History, goal_features, with_action_planes, with_planes
+from .goalmap import FrameMapper, GoalMap
+from .history import History, goal_features, goal_in_robot_frame, with_action_planes, with_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
 from .safety import SafetyStop
 from .safety import build as build_safety
@@ -89,6 +90,10 @@ class Navigator:
         self.goal_range_m = (contract.get("goal") or {}).get("range_m")  # pointgoal: the goal's planes follow
         trail = contract.get("trail")  # pointgoal memory: the breadcrumbs' planes follow the goal's
         self.trail = Trail(trail["sectors"], trail["radius_m"], trail["spacing_m"]) if trail else None
+        goal_map = contract.get("goal_map")  # pointgoal memory: the goal's planes point down the way on a map
+        self.mapper = FrameMapper(GoalMap(goal_map["lookahead_m"], reach_m=goal_map["reach_m"],
+                                          replan_steps=goal_map["replan_steps"]), q, contract["camera"]) if goal_map else None
+        self.mapped = False  # the map starts at the run's first pose
         self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start
         self.last_observation: np.ndarray | None = None
         self.safety = safety_stop(contract, q)
@@ -105,6 +110,12 @@ class Navigator:
             self.safety.reset()
         if self.trail:
             self.trail.reset()
+        self.mapped = False
+
+    @property
+    def needs_pose(self) -> bool:
+        """The policy remembers where it has been (a trail or a goal map): act() needs the odometry pose too."""
+        return bool(self.trail or self.mapper)
 
     def observe(self, frame: np.ndarray, goal: tuple[float, float] | None = None,
                 pose: tuple[float, float, float] | None = None) -> np.ndarray:
@@ -113,7 +124,7 @@ class Navigator:
         if self.goal_range_m is not None and (goal is None or len(goal) != 2 or not np.all(np.isfinite(goal))):
             raise FrameError(f"this policy heads for a goal: act(frame, goal) needs the goal as (x forward, y left) "
                              f"metres in the robot frame, got {goal!r}")
-        if self.trail and (pose is None or len(pose) != 3 or not np.all(np.isfinite(pose))):
+        if self.needs_pose and (pose is None or len(pose) != 3 or not np.all(np.isfinite(pose))):
             raise FrameError(f"this policy remembers where it has been: act(frame, goal, pose) needs the odometry "
                              f"pose (x, y metres, yaw radians), got {pose!r}")
         if not isinstance(frame, np.ndarray) or frame.ndim != 2:
@@ -129,12 +140,28 @@ class Navigator:
         if self.action_planes:
             stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
         if self.goal_range_m is not None:
-            values = goal_features(float(goal[0]), float(goal[1]), self.goal_range_m)
+            goal = (float(goal[0]), float(goal[1]))
+            if self.mapper:
+                goal = self._subgoal(stacked[0], goal, tuple(float(v) for v in pose))
+            values = goal_features(*goal, self.goal_range_m)
             if self.trail:
                 self.trail.update(float(pose[0]), float(pose[1]))
                 values = np.concatenate([values, self.trail.features(*(float(v) for v in pose))])
             stacked = with_planes(stacked, values)
         return stacked[None]
+
+    def _subgoal(self, frame: np.ndarray, goal: tuple[float, float], pose: tuple[float, float, float]
+                 ) -> tuple[float, float]:
+        """The goal map's point down the way to `goal` (robot frame), after adding the newest preprocessed frame
+        seen from the odometry `pose`; in the robot frame."""
+        x, y, yaw = pose
+        if not self.mapped:
+            self.mapper.map.reset(x, y)
+            self.mapped = True
+        self.mapper.update(frame, x, y, yaw)
+        c, s = np.cos(yaw), np.sin(yaw)
+        target = (x + c * goal[0] - s * goal[1], y + s * goal[0] + c * goal[1])  # the goal in the odometry frame
+        return goal_in_robot_frame(self.mapper.map.subgoal(target, x, y), x, y, yaw)
 
     def act(self, frame: np.ndarray, goal: tuple[float, float] | None = None,
             pose: tuple[float, float, float] | None = None) -> tuple[float, float]:
@@ -192,7 +219,7 @@ def replay(folder: Path, frames: np.ndarray, goals: np.ndarray | None, poses: np
     if nav.goal_range_m is not None and (goals is None or goals.shape != (len(frames), 2)):
         raise RunDirError(f"{source}: this export heads for a goal: expected a 'goals' array of N x 2 "
                           "(x forward, y left, metres) beside the frames")
-    if nav.trail and (poses is None or poses.shape != (len(frames), 3)):
+    if nav.needs_pose and (poses is None or poses.shape != (len(frames), 3)):
         raise RunDirError(f"{source}: this export remembers its odometry path: expected a 'poses' array of N x 3 "
                           "(x, y metres, yaw radians) beside the frames")
     actions, latency = [], []
@@ -200,7 +227,7 @@ def replay(folder: Path, frames: np.ndarray, goals: np.ndarray | None, poses: np
         t = time.perf_counter()
         try:
             actions.append(nav.act(frame, None if nav.goal_range_m is None else tuple(goals[i]),
-                                   None if nav.trail is None else tuple(poses[i])))
+                                   tuple(poses[i]) if nav.needs_pose else None))
             latency.append((time.perf_counter() - t) * 1e3)
         except FrameError:
             actions.append((0.0, 0.0))

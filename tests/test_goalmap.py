@@ -1,0 +1,151 @@
+"""The goal map (runtime/goalmap.py): what rays mark, the way it plans round what it has seen, the env's goal input
+equal to the Navigator's from the same frames and poses, exact resume, and a goal-map export."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from depthnav.config.schema import ObservationConfig, OdometryConfig, TaskConfig
+from depthnav.envs.env import DepthNavEnv
+from depthnav.runtime.goalmap import GoalMap
+
+PERFECT = OdometryConfig(scale_std=0, turn_scale_std=0, heading_walk_deg=0)
+
+
+def wall_rays(distance_m: float, half_width_deg: float = 40.0, n: int = 41):
+    """Rays from the origin facing +x onto a wall across the way at x = distance_m."""
+    bearings = np.radians(np.linspace(half_width_deg, -half_width_deg, n))
+    return bearings, distance_m / np.cos(bearings), np.ones(n, bool)
+
+
+def test_rays_mark_the_floor_free_and_the_obstacle_occupied_and_a_person_who_leaves_is_cleared():
+    m = GoalMap(lookahead_m=1.0, reach_m=3.0)
+    m.reset(0.0, 0.0)
+    bearings, ranges, hit = wall_rays(2.0)
+    for _ in range(3):
+        m.add_rays(0.0, 0.0, 0.0, bearings, ranges, hit)
+    assert m.occupied[m.cell(2.0, 0.0)] and m.occupied[m.cell(2.0, 1.0)]
+    assert m.logodds[m.cell(1.0, 0.0)] < 0 and m.logodds[m.cell(1.8, 0.5)] < 0  # the floor before it
+    assert m.logodds[m.cell(2.6, 0.0)] == 0 and m.logodds[m.cell(0.0, 3.0)] == 0  # behind it, beside: unseen
+    # beyond reach: free out to reach, no obstacle marked
+    m.add_rays(0.0, 0.0, math.pi / 2, *wall_rays(5.0))
+    assert m.logodds[m.cell(0.0, 2.5)] < 0 and not m.occupied[m.cell(0.0, 5.0)]
+    # the wall was a person who walked on: the floor seen there again clears it (within a second of frames)
+    for _ in range(10):
+        m.add_rays(0.0, 0.0, 0.0, bearings, np.full_like(ranges, 2.8), np.zeros_like(hit))
+    assert not m.occupied[m.cell(2.0, 0.0)]
+
+
+def test_the_subgoal_goes_straight_on_an_empty_map_and_round_a_wall_it_has_seen():
+    m = GoalMap(lookahead_m=1.0, reach_m=3.0)
+    m.reset(0.0, 0.0)
+    goal = (6.0, 0.0)
+    sx, sy = m.subgoal(goal, 0.0, 0.0)
+    assert abs(math.hypot(sx, sy) - 1.0) < 0.2 and abs(sy) < 0.15  # nothing seen: toward the goal
+    # a wall across the way from y = -3 to y = +1 (seen), open beyond y = 1: the way bends left round its end
+    bearings = np.radians(np.linspace(60, -60, 121))
+    ranges = 2.0 / np.cos(bearings)
+    y_end = 2.0 * np.tan(bearings)
+    hit = (y_end > -3.0) & (y_end < 1.0)
+    ranges = np.where(hit, ranges, 2.9)
+    for _ in range(3):
+        m.add_rays(0.0, 0.0, 0.0, bearings, ranges, hit)
+    m.since_plan = m.replan_steps  # a replan is due
+    sx, sy = m.subgoal(goal, 0.0, 0.0)
+    assert sy > 0.4  # toward the wall's open end on the left
+    assert m.subgoal((0.5, 0.3), 0.0, 0.0) == (0.5, 0.3)  # nearer than the lookahead: the goal itself
+
+
+def test_a_pocket_seen_sends_the_way_back_out():
+    """A U-shaped pocket opening west with the goal east beyond its end wall: once the pocket is mapped, the way
+    from inside it leads out of its mouth, not into the end wall."""
+    m = GoalMap(lookahead_m=1.0, reach_m=3.0)
+    m.reset(0.0, 0.0)
+    occ = m.logodds
+    for x in np.arange(-2.0, 1.05, 0.05):  # side walls y = +-0.6 from x = -2 to 1, end wall at x = 1
+        occ[m.cell(x, 0.6)] = occ[m.cell(x, -0.6)] = 3.0
+    for y in np.arange(-0.6, 0.65, 0.05):
+        occ[m.cell(1.0, y)] = 3.0
+    sx, _ = m.subgoal((4.0, 0.0), 0.0, 0.0)
+    assert sx < -0.6  # out through the mouth (west), the way round the pocket
+
+
+def test_walled_in_by_the_map_it_forgets_and_heads_for_the_goal():
+    m = GoalMap(lookahead_m=1.0)
+    m.reset(0.0, 0.0)
+    for a in np.linspace(0, math.tau, 400):
+        for r in (1.0, 1.07):  # two cells thick: a diagonal step cannot slip between its cells
+            m.logodds[m.cell(r * math.cos(a), r * math.sin(a))] = 3.0
+    assert m.subgoal((5.0, 0.0), 0.0, 0.0) == (5.0, 0.0)
+    assert not m.occupied.any()
+
+
+@pytest.mark.parametrize("kind", ["depth", "ranges"])
+def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
+    obs_cfg = ObservationConfig(kind=kind, action_planes=kind == "depth", goal_map_lookahead_m=1.5,
+                                range_encoding="inverse_depth")
+    task = TaskConfig(kind="pointgoal", odometry=PERFECT, goal_geodesic_m=(6.0, 15.0))
+    a = DepthNavEnv("procedural:goal-train", task=task, sim="fast", observation=obs_cfg)
+    a.reset(seed=3)
+    rng = np.random.default_rng(0)
+    actions = [np.array([0.2, w]) for w in rng.uniform(-0.8, 0.8, 80)]
+    for act in actions[:40]:
+        a.step(act)
+    pose = a.odometry.pose
+    assert a.goal_map.occupied.any() and (a.goal_map.logodds < 0).any()
+    if math.hypot(a.goal[0] - pose.x, a.goal[1] - pose.y) > 1.5:
+        assert abs(math.hypot(a.goal_input[0] - pose.x, a.goal_input[1] - pose.y) - 1.5) < 0.35
+    state = a.get_state()
+    b = DepthNavEnv("procedural:goal-train", task=task, sim="fast", observation=obs_cfg)
+    b.reset(seed=99)
+    b.set_state(state)
+    for act in actions[40:]:
+        oa, ra, *_ = a.step(act)
+        ob, rb, *_ = b.step(act)
+        assert np.array_equal(oa, ob) and ra == rb
+    assert np.array_equal(a.goal_map.logodds, b.goal_map.logodds)
+    a.close()
+    b.close()
+
+
+def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_path):
+    """The export's parity runs the Navigator on the raw frames with the goals and odometry poses the env had;
+    its goal planes equal the env's, so the map it builds from the frames plans the same subgoals."""
+    import torch
+
+    from depthnav.config.schema import RunConfig, StageConfig
+    from depthnav.errors import FrameError
+    from depthnav.rl import checkpoint as ckpt
+    from depthnav.rl.export import export
+    from depthnav.rl.policy import ActorCritic
+    from depthnav.runtime.deploy import Navigator, load_frames
+
+    obs_cfg = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5)
+    task = TaskConfig(kind="pointgoal", goal_geodesic_m=(6.0, 15.0))
+    config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=task, observation=obs_cfg)
+    torch.manual_seed(1)
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3, 27, 64), 0.22, 0.5), config))
+    contract = export(tmp_path / "p.pt", tmp_path / "out", world="unseen", frames=40, int8=False)
+    assert contract["goal_map"]["lookahead_m"] == 1.5 and contract["parity"]["passed"]
+    frames, goals, poses = load_frames(tmp_path / "out" / "frames.npz")
+    with pytest.raises(FrameError, match="odometry pose"):
+        Navigator.from_export(tmp_path / "out").act(frames[0], tuple(goals[0]))
+    # the env's own goal planes along the same episode (export records seed 0 on unseen, the render at native size)
+    from dataclasses import replace
+
+    env = DepthNavEnv("unseen", camera=replace(config.camera, render="native"), task=task, train=False,
+                      observation=obs_cfg, sim="pybullet")
+    obs, _ = env.reset(seed=0)
+    nav = Navigator.from_export(tmp_path / "out")
+    policy, _, _ = ckpt.load_policy(tmp_path / "p.pt")
+    for i in range(len(frames)):
+        nav.act(frames[i], tuple(goals[i]), tuple(poses[i]))
+        assert np.allclose(nav.last_observation[0, -3:, 0, 0], obs[-3:, 0, 0], atol=2e-3), i
+        action = policy.act(torch.from_numpy(obs[None]), deterministic=True)[0][0].numpy()
+        obs, _, terminated, truncated, _ = env.step(action)
+        if terminated or truncated:
+            break
+    env.close()
