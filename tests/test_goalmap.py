@@ -133,6 +133,10 @@ def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_p
     frames, goals, poses = load_frames(tmp_path / "out" / "frames.npz")
     with pytest.raises(FrameError, match="odometry pose"):
         Navigator.from_export(tmp_path / "out").act(frames[0], tuple(goals[0]))
+    from depthnav.evaluation.bench import deploy_figures
+
+    costs = deploy_figures(tmp_path / "out", 30)  # bench's deploy probe: the map's share of a frame, torch-free
+    assert 0 < costs["goal_map_ms"]["p50"] <= costs["frame_640x360_ms"]["p50"] and costs["heavy_modules_loaded"] == "-"
     # the env's own goal planes along the same episode (export records seed 0 on unseen, the render at native size)
     from dataclasses import replace
 

@@ -494,6 +494,8 @@ def _print_bench(r: dict) -> None:
     d = r["deploy"]
     table.add_row("deploy process peak RSS", f"{d['peak_rss_mb']:.0f} MB", "", "")
     table.add_row("deploy 640x360 frame p50 / p99", f"{d['frame_640x360_ms']['p50']:.3f} / {d['frame_640x360_ms']['p99']:.3f} ms", "", "")
+    if "goal_map_ms" in d:
+        table.add_row("  of which the goal map p50 / p99", f"{d['goal_map_ms']['p50']:.3f} / {d['goal_map_ms']['p99']:.3f} ms", "", "")
     console.print(table)
     if "sim" in r:
         s = r["sim"]

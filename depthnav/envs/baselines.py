@@ -301,18 +301,21 @@ class DepthMapPursuit:
     name = "depthmap"
 
     def __init__(self, camera: CameraConfig, preprocess: PreprocessConfig, task: TaskConfig,
-                 lookahead_m: float = 1.0):
+                 lookahead_m: float = 1.0, safety=None):
         from ..runtime.goalmap import FrameMapper, GoalMap
         from ..sim.camera import contract_camera
 
-        self.task = task
+        self.task, self.safety = task, safety  # safety: the learned policy's stop (runtime/safety.py), if asked
         self.mapper = FrameMapper(GoalMap(lookahead_m), pipeline_params(camera, preprocess), contract_camera(camera))
 
     def reset(self, env) -> None:
         pose = env.odometry.pose
         self.mapper.map.reset(pose.x, pose.y)
+        if self.safety:
+            self.safety.reset()
 
     def act(self, obs: np.ndarray, env) -> np.ndarray:
         pose = env.odometry.pose
         self.mapper.update(obs[0], pose.x, pose.y, pose.yaw)
-        return pursue(pose, self.mapper.map.subgoal(env.goal, pose.x, pose.y), self.task)
+        command = pursue(pose, self.mapper.map.subgoal(env.goal, pose.x, pose.y), self.task)
+        return self.safety.command(obs[0], command) if self.safety else command

@@ -97,23 +97,34 @@ import sys, time, numpy as np
 from depthnav.runtime.deploy import Navigator
 nav = Navigator.from_export(sys.argv[1])
 frame = (np.random.default_rng(0).random((360, 640)) * 4000 + 300).astype(np.uint16)
+goal = (5.0, 0.0) if nav.goal_range_m is not None else None  # a pointgoal policy: a goal ahead, the robot driving
+mapped = []  # a goal map's share of each frame (update and subgoal, its replans included)
+if nav.mapper:
+    subgoal = nav._subgoal
+    def timed(*args):
+        t = time.perf_counter(); out = subgoal(*args); mapped.append(time.perf_counter() - t); return out
+    nav._subgoal = timed
 times = []
-for _ in range(int(sys.argv[2])):
-    t = time.perf_counter(); nav.act(frame); times.append(time.perf_counter() - t)
+for i in range(int(sys.argv[2])):
+    pose = (0.02 * i, 0.0, 0.0) if nav.needs_pose else None
+    t = time.perf_counter(); nav.act(frame, goal, pose); times.append(time.perf_counter() - t)
 mods = sorted(m for m in ("torch", "pybullet") if m in sys.modules)
 # VmHWM (peak RSS of this program since exec); ru_maxrss would count the forked parent's pages too
 hwm = [l for l in open("/proc/self/status") if l.startswith("VmHWM")][0].split()[1]
-print(int(hwm) / 1024, np.median(times) * 1e3, np.percentile(times, 99) * 1e3, ",".join(mods) or "-")
+m50, m99 = (np.median(mapped) * 1e3, np.percentile(mapped, 99) * 1e3) if mapped else ("-", "-")
+print(int(hwm) / 1024, np.median(times) * 1e3, np.percentile(times, 99) * 1e3, ",".join(mods) or "-", m50, m99)
 """
 
 
 def deploy_figures(export_dir: Path, calls: int) -> dict[str, Any]:
-    """Peak RSS of a fresh process that runs only the deploy runtime, and its per-frame latency."""
+    """Peak RSS of a fresh process that runs only the deploy runtime, and its per-frame latency (a goal map's share
+    of it too, if the policy has one)."""
     out = subprocess.run([sys.executable, "-c", DEPLOY_PROBE, str(export_dir), str(calls)], capture_output=True,
                          text=True, check=True, env={**os.environ, "OMP_NUM_THREADS": "1"})
-    rss, p50, p99, mods = out.stdout.split()
+    rss, p50, p99, mods, m50, m99 = out.stdout.split()
     return {"peak_rss_mb": float(rss), "frame_640x360_ms": {"p50": float(p50), "p99": float(p99)},
-            "heavy_modules_loaded": mods}
+            "heavy_modules_loaded": mods,
+            **({"goal_map_ms": {"p50": float(m50), "p99": float(m99)}} if m50 != "-" else {})}
 
 
 @contextmanager
