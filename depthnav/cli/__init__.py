@@ -161,7 +161,7 @@ def _run_distill(run: Callable, run_dir: Path) -> None:
 @cli_errors
 def eval_(
     world: Annotated[str, typer.Option(help="world name or YAML path")] = "unseen",
-    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/student.pt, else checkpoints/paper.pt)")] = None,
+    checkpoint: Annotated[Optional[Path], typer.Option(help="policy checkpoint (default checkpoints/student.pt, else checkpoints/paper.pt; with --task pointgoal checkpoints/pointgoal.pt)")] = None,
     episodes: Annotated[int, typer.Option(min=1, help="episodes (identical spawns for every policy)")] = 50,
     seed: Annotated[int, typer.Option(help="episode i uses seed + i")] = 10_000,
     policy: Annotated[str, typer.Option(help="learned | reactive | map | expert (the map planner's cost-to-go field, the DAgger expert) | bug2, depthmap (pointgoal)")] = "learned",
@@ -192,7 +192,7 @@ def eval_(
     check_world(world)  # unknown world: a clear error before anything runs
     model, config, source = None, None, None
     if policy == "learned" or checkpoint is not None:
-        source = checkpoint or ev.default_checkpoint()
+        source = checkpoint or ev.default_checkpoint(task=task)
         model, config, _ = load_policy(source)
     overrides = list(set_ or []) + task_overrides(task, goal)
     trained_for = config.task.kind if config else None
@@ -530,13 +530,16 @@ def export(
     out: Annotated[Path, typer.Option(help="export folder")] = Path("export"),
     int8: Annotated[bool, typer.Option(help="also write a dynamic-int8 quantized ONNX model")] = True,
     force: Annotated[bool, typer.Option(help="replace an existing export in --out")] = False,
+    task: Annotated[Optional[str], typer.Option(help="without --checkpoint: pointgoal exports checkpoints/pointgoal.pt")] = None,
 ) -> None:
     """Export the deterministic actor with a deployment contract, and check parity against torch."""
     from ..evaluation.evaluate import default_checkpoint
     from ..errors import ParityError
     from ..rl.export import export as run
 
-    source = checkpoint or default_checkpoint()
+    if task not in (None, "roam", "pointgoal"):
+        raise typer.BadParameter(f"expected roam or pointgoal, got '{task}'", param_hint="--task")
+    source = checkpoint or default_checkpoint(task=task)
     try:
         with console.status(f"exporting {source}: recording frames, ONNX, parity check ..."):
             contract = run(source, out, force, int8)

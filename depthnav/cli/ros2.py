@@ -96,7 +96,7 @@ def sim(
 
     check_sim(sim_)
     check_world(world)
-    source = checkpoint or ev.default_checkpoint()
+    source = checkpoint or ev.default_checkpoint(task=task)
     _, config, _ = load_policy(source)
     overrides = list(set_ or []) + task_overrides(task, None)
     if overrides:

@@ -22,6 +22,7 @@ from ..sim.worlds import OBSTACLE_CLASSES, WALL
 CHECKPOINTS = data_dir("checkpoints")
 STUDENT_CHECKPOINT = CHECKPOINTS / "student.pt"  # the navigating policy (teacher -> DAgger student)
 PAPER_CHECKPOINT = CHECKPOINTS / "paper.pt"  # the paper's method (pure PPO from pixels), kept for comparison
+POINTGOAL_CHECKPOINT = CHECKPOINTS / "pointgoal.pt"  # the pointgoal policy (goal-map teacher -> DAgger student)
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -35,8 +36,14 @@ def wilson_interval(successes: int, n: int, z: float = 1.96) -> tuple[float, flo
     return max(0.0, centre - half), min(1.0, centre + half)
 
 
-def default_checkpoint(runs_dir: Path = Path("runs")) -> Path:
-    """checkpoints/student.pt, else checkpoints/paper.pt, else the newest run's best.pt."""
+def default_checkpoint(runs_dir: Path = Path("runs"), task: str | None = None) -> Path:
+    """checkpoints/student.pt, else checkpoints/paper.pt, else the newest run's best.pt; for task pointgoal
+    checkpoints/pointgoal.pt."""
+    if task == "pointgoal":
+        if not POINTGOAL_CHECKPOINT.is_file():
+            raise CheckpointError(f"--task pointgoal: no {POINTGOAL_CHECKPOINT} here (`make train-goal` trains it, "
+                                  "or pass --checkpoint)")
+        return POINTGOAL_CHECKPOINT
     for shipped in (STUDENT_CHECKPOINT, PAPER_CHECKPOINT):
         if shipped.is_file():
             return shipped

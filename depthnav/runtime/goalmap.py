@@ -20,11 +20,14 @@ import cv2
 import numpy as np
 
 HIT, MISS, LIMIT = 1.0, 0.4, 3.0  # log-odds per frame: an obstacle seen, the floor seen; the clip
-NEAR_COST = 2.0  # extra cost per cell next to the grown map, falling off over ~0.1 m (the map planner's rule)
+# the way keeps to the middle of a passage: a cell NEAR_M from the grown map costs 1, at its edge 1 + NEAR_COST
+# (the map planner's rule, 2 falling off over ~0.1 m, led the depthmap baseline to 80% collisions of 30 episodes,
+# this one to 47%: a robot turning in place 0.3 m from a wall meets it within the depth rule's 0.2 m)
+NEAR_COST, NEAR_M = 8.0, 0.5
 BAND_COST = 50.0  # inside the grown map: passable, so a robot that is there is led out
 PLAN_MARGIN_M = 3.0  # the plan's window: the box round robot and goal, this much wider (the whole map if no way)
 CELL_M = 0.1  # the map's cells
-INFLATE_M = 0.17  # the robot's radius (0.11 m) and a margin: closer to an obstacle costs BAND_COST
+INFLATE_M = 0.3  # the robot's radius (0.11 m) and a margin: closer to an obstacle costs BAND_COST
 _R = int(math.ceil(INFLATE_M / CELL_M))
 KERNEL = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * _R + 1, 2 * _R + 1))
 
@@ -173,7 +176,7 @@ class GoalMap:
             return np.ones(logodds.shape, np.float64)
         grown = cv2.dilate(occupied, KERNEL)
         clearance = cv2.distanceTransform((grown == 0).astype(np.uint8), cv2.DIST_L2, 3) * CELL_M
-        cost = 1.0 + NEAR_COST / (1.0 + 10.0 * clearance)
+        cost = 1.0 + NEAR_COST * np.maximum(0.0, NEAR_M - clearance) / NEAR_M
         cost[grown > 0] = BAND_COST
         cost[occupied > 0] = np.inf
         return cost.astype(np.float64)
