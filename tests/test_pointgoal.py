@@ -124,7 +124,8 @@ def test_a_pointgoal_env_resumes_exactly():
 
 def test_eval_refuses_a_roam_policy_for_pointgoal_and_a_bad_goal(tmp_path):
     runner = CliRunner()
-    result = runner.invoke(app, ["eval", "--world", "unseen", "--task", "pointgoal", "--episodes", "1"])
+    result = runner.invoke(app, ["eval", "--world", "unseen", "--task", "pointgoal", "--episodes", "1",
+                                 "--checkpoint", "checkpoints/student.pt"])
     assert result.exit_code == 2 and "was trained for roam, its input has no goal" in result.output
     result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--goal", "5,x", "--episodes", "1"])
     assert result.exit_code == 2 and "expected X,Y in metres" in result.output

@@ -393,6 +393,10 @@ class DepthNavEnv(gym.Env):
             stacked = with_action_planes(stacked, self.last_action, self.task.v_max, self.task.w_max)
         return with_planes(stacked, self.goal_features()) if self.pointgoal else stacked
 
+    def remaining_m(self) -> float:
+        """Pointgoal: the shortest path left from here to the goal disk (inf where the grown map has none)."""
+        return self._distance_to_goal(math.inf)
+
     def _distance_to_goal(self, fallback: float) -> float:
         """Shortest-path metres to the goal from here (the previous value where the grown map has no path)."""
         grid, res = self._goal_distance

@@ -86,6 +86,8 @@ class EpisodeResult:
     goal: tuple[float, float] | None = None  # pointgoal: the episode's goal point
     geodesic_m: float | None = None  # pointgoal: shortest path from the spawn to the goal disk on the map
     spl: float | None = None  # pointgoal: success x geodesic / max(path, geodesic) (Anderson et al. 2018)
+    last_command: tuple[float, float] | None = None  # (v, w) of the last step: a collision driving or turning in place
+    remaining_m: float | None = None  # pointgoal: shortest path left from where the episode ended
 
 
 def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Callable | None = None) -> EpisodeResult:
@@ -114,14 +116,15 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
         if truncated:
             break
     family = env.world.spec.description.split(";")[0] if env.split else None
-    goal = geodesic = spl = None
+    goal = geodesic = spl = remaining = None
     if env.pointgoal:
         goal, geodesic = env.goal, env.geodesic_m
         reachable = 0 < geodesic < math.inf
         spl = float(outcome == "success") * geodesic / max(info["distance_m"], geodesic) if reachable else 0.0
+        remaining = 0.0 if outcome == "success" else env.remaining_m()
     return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
                          spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family,
-                         env.world.spec.name, goal, geodesic, spl)
+                         env.world.spec.name, goal, geodesic, spl, tuple(float(a) for a in action), remaining)
 
 
 def eval_spec(config: RunConfig | None, world: str, time_limit_s: float, sim: str = "pybullet") -> EnvSpec:
