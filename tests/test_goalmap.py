@@ -73,6 +73,17 @@ def test_a_pocket_seen_sends_the_way_back_out():
     assert sx < -0.6  # out through the mouth (west), the way round the pocket
 
 
+def test_the_sectors_read_what_the_map_holds_round_the_robot():
+    m = GoalMap(lookahead_m=1.0)
+    m.reset(0.0, 0.0)
+    m.logodds[m.cell(0.0, 0.75)] = 3.0  # 0.75 m to the left (north) of a robot facing east
+    m.logodds[m.cell(-3.0, 0.0)] = 3.0  # behind, beyond reach
+    out = m.sectors(0.0, 0.0, 0.0, 8)
+    assert out[2] == pytest.approx(1 - 0.75 / 1.5, abs=0.05) and out.sum() == out[2]
+    facing_north = m.sectors(0.0, 0.0, math.pi / 2, 8)
+    assert facing_north[0] == out[2]  # now ahead
+
+
 def test_walled_in_by_the_map_it_forgets_and_heads_for_the_goal():
     m = GoalMap(lookahead_m=1.0)
     m.reset(0.0, 0.0)
@@ -86,7 +97,7 @@ def test_walled_in_by_the_map_it_forgets_and_heads_for_the_goal():
 @pytest.mark.parametrize("kind", ["depth", "ranges"])
 def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
     obs_cfg = ObservationConfig(kind=kind, action_planes=kind == "depth", goal_map_lookahead_m=1.5,
-                                range_encoding="inverse_depth")
+                                goal_map_sectors=8, range_encoding="inverse_depth")
     task = TaskConfig(kind="pointgoal", odometry=PERFECT, goal_geodesic_m=(6.0, 15.0))
     a = DepthNavEnv("procedural:goal-train", task=task, sim="fast", observation=obs_cfg)
     a.reset(seed=3)
@@ -96,6 +107,7 @@ def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
         a.step(act)
     pose = a.odometry.pose
     assert a.goal_map.occupied.any() and (a.goal_map.logodds < 0).any()
+    assert a.observation_space.contains(a._obs) and len(a.map_sectors) == 8
     if math.hypot(a.goal[0] - pose.x, a.goal[1] - pose.y) > 1.5:
         assert abs(math.hypot(a.goal_input[0] - pose.x, a.goal_input[1] - pose.y) - 1.5) < 0.35
     state = a.get_state()
@@ -123,11 +135,11 @@ def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_p
     from depthnav.rl.policy import ActorCritic
     from depthnav.runtime.deploy import Navigator, load_frames
 
-    obs_cfg = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5)
+    obs_cfg = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5, goal_map_sectors=8)
     task = TaskConfig(kind="pointgoal", goal_geodesic_m=(6.0, 15.0))
     config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=task, observation=obs_cfg)
     torch.manual_seed(1)
-    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3, 27, 64), 0.22, 0.5), config))
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3 + 8, 27, 64), 0.22, 0.5), config))
     contract = export(tmp_path / "p.pt", tmp_path / "out", world="unseen", frames=40, int8=False)
     assert contract["goal_map"]["lookahead_m"] == 1.5 and contract["parity"]["passed"]
     frames, goals, poses = load_frames(tmp_path / "out" / "frames.npz")
@@ -147,7 +159,7 @@ def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_p
     policy, _, _ = ckpt.load_policy(tmp_path / "p.pt")
     for i in range(len(frames)):
         nav.act(frames[i], tuple(goals[i]), tuple(poses[i]))
-        assert np.allclose(nav.last_observation[0, -3:, 0, 0], obs[-3:, 0, 0], atol=2e-3), i
+        assert np.allclose(nav.last_observation[0, -11:, 0, 0], obs[-11:, 0, 0], atol=2e-3), i  # goal, sectors
         action = policy.act(torch.from_numpy(obs[None]), deterministic=True)[0][0].numpy()
         obs, _, terminated, truncated, _ = env.step(action)
         if terminated or truncated:

@@ -255,11 +255,18 @@ class ObservationConfig:
     goal_map_lookahead_m: float = 0.0
     goal_map_reach_m: float = 3.0
     goal_map_replan_steps: int = 10
+    # and, after the goal's values (and the trail's), per bearing sector round the robot (sector 0 ahead, then
+    # counter-clockwise) the nearest obstacle on that map within 1.5 m as 1 - distance / 1.5: what it has seen
+    # beside and behind it, out of the camera's view; 0 sectors: none
+    goal_map_sectors: int = 0
 
     def __post_init__(self) -> None:
         check(0 <= self.goal_map_lookahead_m <= 5, "goal_map_lookahead_m",
               f"must be in [0, 5] m (0: off), got {self.goal_map_lookahead_m}")
         check(0.5 <= self.goal_map_reach_m <= 6, "goal_map_reach_m", f"must be in [0.5, 6] m, got {self.goal_map_reach_m}")
+        check(0 <= self.goal_map_sectors <= 16, "goal_map_sectors", f"must be in [0, 16], got {self.goal_map_sectors}")
+        check(self.goal_map_sectors == 0 or self.goal_map_lookahead_m > 0, "goal_map_sectors",
+              "reads the goal map: it needs goal_map_lookahead_m > 0")
         check(1 <= self.goal_map_replan_steps <= 50, "goal_map_replan_steps",
               f"must be in [1, 50] steps, got {self.goal_map_replan_steps}")
         check(1 <= self.goal_range_m <= 100, "goal_range_m", f"must be in [1, 100] m, got {self.goal_range_m}")

@@ -97,6 +97,7 @@ class DepthNavEnv(gym.Env):
         self.trail = make_trail(self.observation) if self.pointgoal else None  # where the odometry has been
         self.goal_map = make_goal_map(self.observation) if self.pointgoal else None  # what the camera has seen
         self.goal_input: tuple[float, float] | None = None  # the goal, or the goal map's subgoal (odometry frame)
+        self.map_sectors = np.zeros(0, np.float32)  # the goal map's obstacles round the robot, if asked
         self.geodesic_m: float | None = None  # pointgoal: the shortest path from the spawn to the goal disk (SPL's l)
         self.client = p.connect(p.DIRECT) if sim == "pybullet" else None  # the fast backend needs no PyBullet
         self.split = split_of(world)  # procedural:<split>, else None
@@ -121,7 +122,7 @@ class DepthNavEnv(gym.Env):
             low, high = np.full(shape, low, np.float32), np.full(shape, high, np.float32)
             plane = np.ones((1, *shape[1:]), np.float32)
             extra = ([(0.0, 1.0), (-1.0, 1.0)] if obs_cfg.action_planes else []) + (  # v / v_max, w / w_max
-                list(zip(*goal_bounds(obs_cfg.trail_sectors))) if self.pointgoal else [])  # goal, trail
+                list(zip(*goal_bounds(obs_cfg))) if self.pointgoal else [])  # goal, trail, map sectors
             if extra:
                 low = np.concatenate([low] + [lo * plane for lo, _ in extra])
                 high = np.concatenate([high] + [hi * plane for _, hi in extra])
@@ -302,7 +303,7 @@ class DepthNavEnv(gym.Env):
         k = len(self.observation.heading_memory_s)
         low, high = np.concatenate([low, -np.ones(k)]), np.concatenate([high, np.ones(k)])
         if self.pointgoal:
-            low, high = (np.concatenate([a, b]) for a, b in zip((low, high), goal_bounds(self.observation.trail_sectors)))
+            low, high = (np.concatenate([a, b]) for a, b in zip((low, high), goal_bounds(self.observation)))
         return low.astype(np.float32), high.astype(np.float32)
 
     def privileged_obs(self) -> np.ndarray:
@@ -336,12 +337,11 @@ class DepthNavEnv(gym.Env):
 
     def goal_features(self) -> np.ndarray:
         """Pointgoal: the goal as the policy observes it, from the drifting odometry (pointgoal.py), then the
-        trail's sectors if it has one (runtime/trail.py)."""
+        trail's sectors if it has one (runtime/trail.py), then the goal map's sectors if asked (runtime/goalmap.py)."""
         goal = goal_features(self.goal_input, self.odometry.pose, self.observation)
-        if not self.trail:
-            return goal
         pose = self.odometry.pose
-        return np.concatenate([goal, self.trail.features(pose.x, pose.y, pose.yaw)])
+        trail = [self.trail.features(pose.x, pose.y, pose.yaw)] if self.trail else []
+        return np.concatenate([goal, *trail, self.map_sectors])
 
     def _observe(self) -> tuple[np.ndarray, bool]:
         if self.observation.kind == "ranges":
@@ -376,6 +376,8 @@ class DepthNavEnv(gym.Env):
             cx, cy = pose.x + sensor.mount_forward * math.cos(pose.yaw), pose.y + sensor.mount_forward * math.sin(pose.yaw)
             self.goal_map.add_rays(cx, cy, pose.yaw, sensor.angles, ranges.astype(np.float64), ranges < sensor.max_range)
         self.goal_input = self.goal_map.subgoal(self.goal, pose.x, pose.y)
+        if self.observation.goal_map_sectors:
+            self.map_sectors = self.goal_map.sectors(pose.x, pose.y, pose.yaw, self.observation.goal_map_sectors)
 
     def _stack(self, single: np.ndarray, fresh: bool) -> np.ndarray:
         """The policy's observation from this step's single one (history.py); also the teacher's, if kept."""
@@ -472,7 +474,8 @@ class DepthNavEnv(gym.Env):
                                                              "odometry": _stringify(self.odometry.get_state()),
                                                              "trail": self.trail.get_state() if self.trail else None,
                                                              "goal_map": self.goal_map.get_state() if self.goal_map else None,
-                                                             "goal_input": list(self.goal_input)}}
+                                                             "goal_input": list(self.goal_input),
+                                                             "map_sectors": self.map_sectors.tolist()}}
 
     def set_state(self, state: dict[str, Any]) -> None:
         if self.split is not None:
@@ -491,6 +494,7 @@ class DepthNavEnv(gym.Env):
             if self.goal_map:
                 self.goal_map.set_state(saved["goal_map"])
             self.goal_input = tuple(saved.get("goal_input", self.goal))
+            self.map_sectors = np.array(saved.get("map_sectors", []), np.float32)
         self.robot.set_pose(Pose(*state["pose"]))
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)

@@ -90,10 +90,10 @@ def goal_features(goal: tuple[float, float], estimate: Pose, observation: Observ
     return robot_goal_features(*goal_in_robot_frame(goal, estimate.x, estimate.y, estimate.yaw), observation.goal_range_m)
 
 
-def goal_bounds(trail_sectors: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    """The goal's values (distance, cos, sin), then the trail's sectors (each in [0, 1])."""
-    return (np.array([0.0, -1.0, -1.0] + [0.0] * trail_sectors, np.float32),
-            np.ones(GOAL_FEATURES + trail_sectors, np.float32))
+def goal_bounds(observation: ObservationConfig) -> tuple[np.ndarray, np.ndarray]:
+    """The goal's values (distance, cos, sin), then the trail's sectors and the goal map's (each in [0, 1])."""
+    extra = observation.trail_sectors + observation.goal_map_sectors
+    return np.array([0.0, -1.0, -1.0] + [0.0] * extra, np.float32), np.ones(GOAL_FEATURES + extra, np.float32)
 
 
 def make_trail(observation: ObservationConfig) -> Trail | None:

@@ -168,7 +168,9 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         # to the goal on a map of the frames seen, for which Navigator.act takes the odometry pose of every frame
         "goal_map": None if not config.observation.goal_map_lookahead_m else {
             "lookahead_m": config.observation.goal_map_lookahead_m, "reach_m": config.observation.goal_map_reach_m,
-            "replan_steps": config.observation.goal_map_replan_steps, "frame": "odometry: x, y metres, yaw radians"},
+            "replan_steps": config.observation.goal_map_replan_steps, "frame": "odometry: x, y metres, yaw radians",
+            # then one plane per sector round the robot (after the trail's): its nearest obstacle on the map
+            "sectors": config.observation.goal_map_sectors},
         # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off. The arc
         # check (horizon_s) keeps the robot's footprint off the obstacles seen
         "safety": {**dataclasses.asdict(config.safety), "footprint_m": [LENGTH_M, WIDTH_M]},

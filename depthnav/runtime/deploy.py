@@ -93,6 +93,7 @@ class Navigator:
         goal_map = contract.get("goal_map")  # pointgoal memory: the goal's planes point down the way on a map
         self.mapper = FrameMapper(GoalMap(goal_map["lookahead_m"], reach_m=goal_map["reach_m"],
                                           replan_steps=goal_map["replan_steps"]), q, contract["camera"]) if goal_map else None
+        self.map_sectors = (goal_map or {}).get("sectors", 0)  # the map's obstacles round the robot, as planes
         self.mapped = False  # the map starts at the run's first pose
         self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start
         self.last_observation: np.ndarray | None = None
@@ -147,6 +148,8 @@ class Navigator:
             if self.trail:
                 self.trail.update(float(pose[0]), float(pose[1]))
                 values = np.concatenate([values, self.trail.features(*(float(v) for v in pose))])
+            if self.map_sectors:
+                values = np.concatenate([values, self.mapper.map.sectors(*(float(v) for v in pose), self.map_sectors)])
             stacked = with_planes(stacked, values)
         return stacked[None]
 

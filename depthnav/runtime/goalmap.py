@@ -25,6 +25,7 @@ HIT, MISS, LIMIT = 1.0, 0.4, 3.0  # log-odds per frame: an obstacle seen, the fl
 # this one to 47%: a robot turning in place 0.3 m from a wall meets it within the depth rule's 0.2 m)
 NEAR_COST, NEAR_M = 8.0, 0.5
 BAND_COST = 50.0  # inside the grown map: passable, so a robot that is there is led out
+SECTOR_RADIUS_M = 1.5  # the sectors' reach (GoalMap.sectors)
 PLAN_MARGIN_M = 3.0  # the plan's window: the box round robot and goal, this much wider (the whole map if no way)
 CELL_M = 0.1  # the map's cells
 INFLATE_M = 0.3  # the robot's radius (0.11 m) and a margin: closer to an obstacle costs BAND_COST
@@ -111,6 +112,25 @@ class GoalMap:
         r = ((y - self.origin[1]) / self.cell_m).astype(np.int64)
         inside = (r >= 0) & (r < self.n) & (c >= 0) & (c < self.n)
         return r[inside] * self.n + c[inside]
+
+    def sectors(self, x: float, y: float, yaw: float, count: int, radius_m: float = SECTOR_RADIUS_M) -> np.ndarray:
+        """Per bearing sector round the pose (sector 0 centred ahead, then counter-clockwise), the nearest obstacle
+        on the map within radius_m as 1 - distance / radius_m (0: none): what was seen beside and behind."""
+        out = np.zeros(count, np.float32)
+        r, c = self.cell(x, y)
+        k = int(math.ceil(radius_m / self.cell_m))
+        r0, c0 = max(0, r - k), max(0, c - k)
+        rows, cols = np.nonzero(self.logodds[r0 : r + k + 1, c0 : c + k + 1] > 0)
+        if not len(rows):
+            return out
+        dx = self.origin[0] + (cols + c0 + 0.5) * self.cell_m - x
+        dy = self.origin[1] + (rows + r0 + 0.5) * self.cell_m - y
+        d = np.hypot(dx, dy)
+        near = d < radius_m
+        width = math.tau / count
+        sector = np.floor(np.mod(np.arctan2(dy[near], dx[near]) - yaw + width / 2, math.tau) / width).astype(int) % count
+        np.maximum.at(out, sector, (1.0 - d[near] / radius_m).astype(np.float32))
+        return out
 
     def subgoal(self, goal: tuple[float, float], x: float, y: float) -> tuple[float, float]:
         """The point lookahead_m down the way from the robot at (x, y) to `goal` (odometry frame) on the map; the
