@@ -301,3 +301,20 @@ def test_bad_reports_are_one_line_and_exit_2(tmp_path):
         out = subprocess.run([sys.executable, "-m", "depthnav.cli", "hard-worlds", str(path)], capture_output=True,
                              text=True, timeout=120)
         assert out.returncode == 2 and message in out.stderr and "Traceback" not in out.stderr, out.stderr
+
+
+def test_the_failure_breakdown_reads_the_situation_of_each_failure():
+    from depthnav.envs.episodes import EpisodeResult
+    from depthnav.evaluation.evaluate import failures
+
+    def episode(outcome, command, remaining, goal=(5.0, 0.0), geodesic=5.5):
+        return EpisodeResult(0, outcome, 10, 1.0, 1.0, 0.1, False, None, None, (0.0, 0.0, 0.0), goal=goal,
+                             geodesic_m=geodesic, spl=0.0, last_command=command, remaining_m=remaining)
+
+    out = failures([episode("collision", (0.0, 0.5), 4.0), episode("collision", (0.2, 0.1), 4.0),
+                    episode("collision", (0.01, -0.5), 2.0), episode("timeout", (0.0, 0.0), 0.8),
+                    episode("timeout", (0.1, 0.0), 7.0), episode("success", (0.2, 0.0), 0.0, geodesic=10.0)])
+    assert out["collisions_turning_in_place"] == 2 and out["collisions_driving"] == 1
+    assert out["timeouts_by_remaining_m"] == {"<1.5": 1, "1.5-5": 0, ">=5": 1}
+    assert out["success_by_detour"]["<1.2"] == {"success": 0, "episodes": 5}  # 5.5 m for 5 m of line
+    assert out["success_by_detour"][">=1.6"] == {"success": 1, "episodes": 1}  # 10 m for 5 m

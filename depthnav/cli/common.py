@@ -105,6 +105,16 @@ def print_report(report: dict) -> None:
     if report.get("by_family"):
         rows.insert(4, ("success by family", ", ".join(f"{f} {c['success']}/{sum(c.values())}"
                                                          for f, c in report["by_family"].items())))
+    fail = report.get("failures") or {}
+    if fail.get("collisions_turning_in_place") or fail.get("collisions_driving"):
+        rows.insert(3, ("collisions driving / turning in place",
+                        f"{fail['collisions_driving']} / {fail['collisions_turning_in_place']}"))
+    if "success_by_detour" in fail:
+        left, after = fail["timeouts_by_remaining_m"], [k for k, _ in rows].index("timeout rate") + 1
+        rows[after:after] = [
+            ("timeouts by path left", f"<1.5 m {left['<1.5']}, 1.5-5 m {left['1.5-5']}, >=5 m {left['>=5']}"),
+            ("success by detour (path / line)", ", ".join(f"{k} {v['success']}/{v['episodes']}"
+                                                          for k, v in fail["success_by_detour"].items()))]
     for k, v in rows:
         table.add_row(k, v)
     console.print(table)

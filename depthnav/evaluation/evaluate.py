@@ -85,7 +85,35 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         # generated worlds: outcomes per layout family (where a policy fails)
         "by_family": {f: {o: sum(r.outcome == o for r in results if r.family == f) for o in ("success", "collision", "timeout")}
                       for f in sorted({r.family for r in results if r.family})},
+        "failures": failures(results),
     }
+
+
+TURNING_V = 0.05  # m/s: a collision at a lower speed happened turning in place
+DETOURS = (1.2, 1.6)  # shortest path over straight line: near-straight, a detour, a long way round
+
+
+def failures(results: list[EpisodeResult]) -> dict[str, Any]:
+    """Where a policy fails, by situation: collisions driving or turning in place; for pointgoal also timeouts by
+    the shortest path left (stopped short of the goal, or trapped far from it) and success by the detour the
+    layout asks (shortest path over straight line from the spawn)."""
+    hits = [r for r in results if r.outcome == "collision" and r.last_command is not None]
+    out: dict[str, Any] = {"collisions_turning_in_place": sum(r.last_command[0] < TURNING_V for r in hits),
+                           "collisions_driving": sum(r.last_command[0] >= TURNING_V for r in hits)}
+    if not results or results[0].geodesic_m is None:
+        return out
+    stuck = [r.remaining_m for r in results if r.outcome == "timeout" and r.remaining_m is not None]
+    out["timeouts_by_remaining_m"] = {"<1.5": sum(d < 1.5 for d in stuck), "1.5-5": sum(1.5 <= d < 5 for d in stuck),
+                                      ">=5": sum(d >= 5 for d in stuck)}
+    bins: dict[str, list[int]] = {"<1.2": [0, 0], "1.2-1.6": [0, 0], ">=1.6": [0, 0]}
+    for r in results:
+        straight = math.hypot(r.goal[0] - r.spawn[0], r.goal[1] - r.spawn[1])
+        detour = r.geodesic_m / max(straight, 1e-6)
+        key = "<1.2" if detour < DETOURS[0] else "1.2-1.6" if detour < DETOURS[1] else ">=1.6"
+        bins[key][0] += r.outcome == "success"
+        bins[key][1] += 1
+    out["success_by_detour"] = {k: {"success": w, "episodes": n} for k, (w, n) in bins.items()}
+    return out
 
 
 def override(config: RunConfig | None, items: list[str]) -> RunConfig:
