@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import WorkerFailed
 from .spec import EnvSpec
-from .workers import how_it_ended
+from .workers import STOPS, how_it_ended, stops_held
 
 DOING = {"reset": "resetting its envs", "step": "stepping its envs", "rollout": "collecting a rollout",
          "critic_obs": "reading the critic's observations", "get_state": "reading its envs' state for a checkpoint",
@@ -100,6 +100,7 @@ def _worker(conn: Any, specs: list[EnvSpec]) -> None:
     # checkpoints, then closes the workers
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)  # started with them held (workers.stops_held)
     slots: list[_Slot] = []
     try:
         try:
@@ -226,7 +227,8 @@ class VecEnv:
         for _ in range(workers):
             parent, child = ctx.Pipe()
             proc = ctx.Process(target=_worker, args=(child, [spec] * per_worker), daemon=True)
-            proc.start()
+            with stops_held():
+                proc.start()
             child.close()
             self.conns.append(parent)
             self.procs.append(proc)

@@ -11,8 +11,24 @@ from __future__ import annotations
 import multiprocessing as mp
 import signal
 from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Callable, Iterable, Iterator
+
+STOPS = {signal.SIGINT, signal.SIGTERM}
+
+
+@contextmanager
+def stops_held() -> Iterator[None]:
+    """Ctrl-C and SIGTERM held back (delivered on exit) while worker processes start. Why: a stop that lands while
+    the parent writes a spawned worker's start-up data cuts it short, and that worker prints a traceback of its
+    own ("pickle data was truncated", seen once on a SIGTERM of a training run). A worker inherits the held mask
+    and releases it first thing."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 from ..errors import WorkerFailed
 
@@ -31,6 +47,7 @@ def how_it_ended(exitcode: int | None) -> str:
 
 def _start(initializer: Callable | None, initargs: tuple) -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, STOPS)  # a spawned process inherits the mask it started with
     if initializer is not None:
         initializer(*initargs)
 
@@ -45,7 +62,8 @@ def map_in_workers(fn: Callable[[Any], Any], items: Iterable[Any], workers: int,
                                    initargs=(initializer, initargs))
     processes = []
     try:
-        futures = [executor.submit(fn, item) for item in items]
+        with stops_held():  # the executor starts its workers within the first submits
+            futures = [executor.submit(fn, item) for item in items]
         processes = list(executor._processes.values())  # for the error: which one died, and how
         for item, future in zip(items, futures):
             try:
