@@ -110,7 +110,13 @@ def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
     assert a.observation_space.contains(a._obs) and len(a.map_sectors) == 8
     if math.hypot(a.goal[0] - pose.x, a.goal[1] - pose.y) > 1.5:
         assert abs(math.hypot(a.goal_input[0] - pose.x, a.goal_input[1] - pose.y) - 1.5) < 0.35
-    state = a.get_state()
+    import io
+
+    import torch
+
+    buffer = io.BytesIO()
+    torch.save(a.get_state(), buffer)  # as a checkpoint holds it: plain values only
+    state = torch.load(io.BytesIO(buffer.getvalue()), weights_only=True)
     b = DepthNavEnv("procedural:goal-train", task=task, sim="fast", observation=obs_cfg)
     b.reset(seed=99)
     b.set_state(state)

@@ -474,7 +474,7 @@ class DepthNavEnv(gym.Env):
                                                              "odometry": _stringify(self.odometry.get_state()),
                                                              "trail": self.trail.get_state() if self.trail else None,
                                                              "goal_map": self.goal_map.get_state() if self.goal_map else None,
-                                                             "goal_input": list(self.goal_input),
+                                                             "goal_input": [float(v) for v in self.goal_input],
                                                              "map_sectors": self.map_sectors.tolist()}}
 
     def set_state(self, state: dict[str, Any]) -> None:

@@ -55,9 +55,10 @@ class GoalMap:
     def get_state(self) -> dict:
         """The map as plain values (the cells seen, the last plan), so an exact resume plans the same ways."""
         seen = np.flatnonzero(self.logodds)
-        return {"origin": list(self.origin), "cells": seen.tolist(), "values": self.logodds.reshape(-1)[seen].tolist(),
-                "since_plan": self.since_plan, "goal": list(self.goal) if self.goal else None,
-                "window": list(self.window), "field": None if self.field is None else
+        return {"origin": [float(v) for v in self.origin], "cells": seen.tolist(),
+                "values": self.logodds.reshape(-1)[seen].tolist(), "since_plan": int(self.since_plan),
+                "goal": [float(v) for v in self.goal] if self.goal else None,
+                "window": [int(v) for v in self.window], "field": None if self.field is None else
                 {"shape": list(self.field.shape), "values": self.field.reshape(-1).tolist()}}
 
     def set_state(self, state: dict) -> None:
@@ -76,7 +77,7 @@ class GoalMap:
         return min(self.n - 1, max(0, r)), min(self.n - 1, max(0, c))
 
     def centre(self, r: int, c: int) -> tuple[float, float]:
-        return self.origin[0] + (c + 0.5) * self.cell_m, self.origin[1] + (r + 0.5) * self.cell_m
+        return float(self.origin[0] + (c + 0.5) * self.cell_m), float(self.origin[1] + (r + 0.5) * self.cell_m)
 
     @property
     def occupied(self) -> np.ndarray:
