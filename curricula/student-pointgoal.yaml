@@ -1,11 +1,13 @@
-# The pointgoal student (issue 36): student-early.yaml's DAgger (two rounds of 40k frames, log grayscale, the
-# previous command as planes with past-motion dropout) of the pointgoal teacher (curricula/teacher-pointgoal.yaml),
-# on the pointgoal worlds; the goal from drifting odometry comes as three more planes. Validated on goal-validation.
-# Its teacher: runs/teacher-pointgoal.pt, the best_validation.pt of a teacher-pointgoal.yaml run (the first one is
-# committed in checkpoints/runs/teacher-pointgoal-seed0/); or pass --teacher. Seed 0 (13 min here), round 1 behind the
-# stop and arc check: 53.5% of 200 goal-validation episodes, SPL 0.509 (its teacher 57.5%, Bug2 43.0%).
+# The pointgoal student (issue 36): student-early.yaml's DAgger (log grayscale, the previous command as planes with
+# past-motion dropout) in three rounds of 40k frames (teacher share 1.0, 0.5, 0.25) of the pointgoal teacher
+# (curricula/teacher-pointgoal.yaml), on the pointgoal worlds, validated on goal-validation. The student takes the
+# teacher's memory settings: its own goal map, built from its depth frames as the Navigator builds it on the robot,
+# gives the goal's three planes (down the way to the goal) and eight planes of the map round it. Its teacher:
+# checkpoints/teacher-pointgoal.pt (make train-goal passes its own with --teacher).
 extends: student-early.yaml
-teacher: runs/teacher-pointgoal.pt
+teacher: checkpoints/teacher-pointgoal.pt
+rounds: 3
+beta: [1.0, 0.5, 0.25]
 worlds: [procedural:goal-train, procedural:goal-train, maze]
 validation_world: procedural:goal-validation
 task:

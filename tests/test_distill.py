@@ -262,3 +262,28 @@ def test_keyframe_weighting_moves_the_fit_towards_the_rare_frames_where_the_teac
     mean_turn = {weight: float(fitted_turns(obs, actions, keyframe_weight=weight).mean()) for weight in (0.0, 50.0)}
     assert mean_turn[0.0] == pytest.approx(0.45 / 32, abs=0.03)
     assert mean_turn[50.0] == pytest.approx(16 * 41.5 * 0.45 / (16 * 41.5 + 496), abs=0.05)
+
+
+def test_a_pointgoal_students_stored_config_keeps_the_teachers_goal_and_memory():
+    """What the student's checkpoint says it sees (its validation and eval build their env from it) is what the
+    collection env gave it: the goal encoding, the trail and the goal map with its sectors."""
+    from dataclasses import replace
+
+    from depthnav.config.distill import DistillConfig
+    from depthnav.config.schema import ObservationConfig, TaskConfig
+    from depthnav.envs.spec import EnvSpec
+
+    teacher_obs = ObservationConfig(kind="ranges", range_encoding="inverse_depth", goal_range_m=12.0, trail_sectors=4,
+                                    goal_map_lookahead_m=1.5, goal_map_sectors=8)
+    task = TaskConfig(kind="pointgoal")
+    config = DistillConfig(teacher="x.pt", task=task, action_planes=True, worlds=("unseen",))
+    stored = config.student_run_config(teacher_obs).observation
+    assert stored.kind == "depth" and stored.action_planes
+    for key in ("goal_range_m", "trail_sectors", "goal_map_lookahead_m", "goal_map_sectors"):
+        assert getattr(stored, key) == getattr(teacher_obs, key), key
+    collected = EnvSpec("unseen", task=task, observation=replace(teacher_obs, kind="depth", action_planes=True),
+                        sim="fast").make()
+    evaluated = EnvSpec("unseen", task=task, observation=stored, sim="fast").make()
+    assert collected.observation_space.shape == evaluated.observation_space.shape == (1 + 2 + 3 + 4 + 8, 27, 64)
+    collected.close()
+    evaluated.close()

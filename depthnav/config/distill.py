@@ -86,14 +86,20 @@ class DistillConfig:
 
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
-        context (history frames and stride: it imitates from the same span of time), the paper's network."""
+        context (history frames and stride: it imitates from the same span of time) and a pointgoal teacher's goal
+        encoding and memory (trail, goal map: the student computes its own, as the collection env gave them), the
+        paper's network."""
         stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
                             generator=self.generator)
-        observation = ObservationConfig(history=teacher_obs.history, history_stride=teacher_obs.history_stride,
-                                        action_planes=self.action_planes)
+        shared = {k: getattr(teacher_obs, k) for k in STUDENT_SHARES}
+        observation = ObservationConfig(action_planes=self.action_planes, **shared)
         return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera, observation=observation,
                          preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps),
                          safety=self.safety)
+
+
+STUDENT_SHARES = ("history", "history_stride", "goal_range_m", "trail_sectors", "trail_radius_m", "trail_spacing_m",
+                  "goal_map_lookahead_m", "goal_map_reach_m", "goal_map_replan_steps", "goal_map_sectors")
 
 
 def load_distill_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> DistillConfig:
