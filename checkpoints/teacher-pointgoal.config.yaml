@@ -168,6 +168,13 @@ observation:
   history_stride: 1
   action_planes: false
   goal_range_m: 10.0
+  trail_sectors: 0
+  trail_radius_m: 3.0
+  trail_spacing_m: 0.25
+  goal_map_lookahead_m: 1.5
+  goal_map_reach_m: 3.0
+  goal_map_replan_steps: 10
+  goal_map_sectors: 8
 safety:
   stop_m: 0.0
   pixels: 3
