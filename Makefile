@@ -3,7 +3,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: install test train train-paper clean
+.PHONY: install test train train-goal train-paper clean
 
 install: $(STAMP)
 
@@ -47,6 +47,25 @@ train: $(STAMP)
 	done
 	test -f $(RUNS)/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),$(foreach r,$(ROUNDS),$(RUNS)/student-seed$(s)/rounds/round$(r).pt)) \
 		--out $(RUNS)/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick.json
+
+# The pointgoal policy (docs/model.md#pointgoal): the goal-map teacher (curricula/teacher-pointgoal.yaml, its last
+# checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the better of the student's
+# rounds 1 and 2 on 200 goal-validation episodes behind the safety stop and arc check is runs/pointgoal.pt. Every
+# part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
+GOAL_PICK := --world procedural:goal-validation --episodes 200 --seed 60 --sim fast --workers 2
+train-goal: $(STAMP)
+	if ! grep -qs '"finished": true' $(RUNS)/teacher-pointgoal-seed$(SEED)/summary.json; then \
+		if test -d $(RUNS)/teacher-pointgoal-seed$(SEED); then $(BIN)/depthnav resume $(RUNS)/teacher-pointgoal-seed$(SEED) || exit 1; \
+		else $(BIN)/depthnav train curricula/teacher-pointgoal.yaml --seed $(SEED) --run-dir $(RUNS)/teacher-pointgoal-seed$(SEED) || exit 1; fi; \
+	fi
+	test -f $(RUNS)/teacher-pointgoal.pt || cp $(RUNS)/teacher-pointgoal-seed$(SEED)/checkpoints/latest.pt $(RUNS)/teacher-pointgoal.pt
+	if ! test -f $(RUNS)/student-pointgoal-seed$(SEED)/summary.json; then \
+		if test -f $(RUNS)/student-pointgoal-seed$(SEED)/config.yaml; then $(BIN)/depthnav resume $(RUNS)/student-pointgoal-seed$(SEED) || exit 1; \
+		else $(BIN)/depthnav distill curricula/student-pointgoal.yaml --seed $(SEED) --run-dir $(RUNS)/student-pointgoal-seed$(SEED) \
+			--teacher $(RUNS)/teacher-pointgoal.pt || exit 1; fi; \
+	fi
+	test -f $(RUNS)/pointgoal.pt || $(BIN)/depthnav pick $(foreach r,1 2,$(RUNS)/student-pointgoal-seed$(SEED)/rounds/round$(r).pt) \
+		--out $(RUNS)/pointgoal.pt $(GOAL_PICK) --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick-pointgoal.json
 
 train-paper: $(STAMP)
 	$(BIN)/depthnav train curricula/paper.yaml
