@@ -49,8 +49,8 @@ train: $(STAMP)
 		--out $(RUNS)/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick.json
 
 # The pointgoal policy (docs/model.md#pointgoal): the goal-map teacher (curricula/teacher-pointgoal.yaml, its last
-# checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the better of the student's
-# rounds 1 and 2 on 200 goal-validation episodes behind the safety stop and arc check is runs/pointgoal.pt. Every
+# checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the best of the student's
+# three rounds on 200 goal-validation episodes behind the safety stop and arc check is runs/pointgoal.pt. Every
 # part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
 GOAL_PICK := --world procedural:goal-validation --episodes 200 --seed 60 --sim fast --workers 2
 train-goal: $(STAMP)
@@ -64,7 +64,7 @@ train-goal: $(STAMP)
 		else $(BIN)/depthnav distill curricula/student-pointgoal.yaml --seed $(SEED) --run-dir $(RUNS)/student-pointgoal-seed$(SEED) \
 			--teacher $(RUNS)/teacher-pointgoal.pt || exit 1; fi; \
 	fi
-	test -f $(RUNS)/pointgoal.pt || $(BIN)/depthnav pick $(foreach r,1 2,$(RUNS)/student-pointgoal-seed$(SEED)/rounds/round$(r).pt) \
+	test -f $(RUNS)/pointgoal.pt || $(BIN)/depthnav pick $(foreach r,0 1 2,$(RUNS)/student-pointgoal-seed$(SEED)/rounds/round$(r).pt) \
 		--out $(RUNS)/pointgoal.pt $(GOAL_PICK) --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick-pointgoal.json
 
 train-paper: $(STAMP)

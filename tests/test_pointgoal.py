@@ -3,6 +3,7 @@ exact resume, and the CLI's refusals."""
 
 from __future__ import annotations
 
+import json
 import math
 import warnings
 
@@ -127,6 +128,10 @@ def test_eval_refuses_a_roam_policy_for_pointgoal_and_a_bad_goal(tmp_path):
     result = runner.invoke(app, ["eval", "--world", "unseen", "--task", "pointgoal", "--episodes", "1",
                                  "--checkpoint", "checkpoints/student.pt"])
     assert result.exit_code == 2 and "was trained for roam, its input has no goal" in result.output
+    result = runner.invoke(app, ["eval", "--world", "unseen", "--task", "pointgoal", "--episodes", "1", "--sim", "fast",
+                                 "--time-limit", "20", "--json", str(tmp_path / "default.json")])
+    assert result.exit_code == 0, result.output  # --task pointgoal alone: the shipped pointgoal policy
+    assert json.loads((tmp_path / "default.json").read_text())["checkpoint"].endswith("checkpoints/pointgoal.pt")
     result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--goal", "5,x", "--episodes", "1"])
     assert result.exit_code == 2 and "expected X,Y in metres" in result.output
     result = runner.invoke(app, ["eval", "--world", "unseen", "--policy", "map", "--task", "pointgoal", "--episodes", "2",
