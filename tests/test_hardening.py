@@ -144,7 +144,7 @@ def test_the_wheel_packages_every_checkpoint_a_curriculum_names():
     repo = Path(__file__).resolve().parent.parent
     packaged = tomllib.loads((repo / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]
     names = set(packaged["depthnav._data.checkpoints"])
-    wanted = {"student.pt", "paper.pt"}  # eval's and export's defaults
+    wanted = {"student.pt", "paper.pt", "pointgoal.pt"}  # eval's and export's defaults
     for path in (repo / "curricula").glob("*.yaml"):
         teacher = load_mapping(path).get("teacher", "")
         if str(teacher).startswith("checkpoints/"):

@@ -122,6 +122,7 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
         reachable = 0 < geodesic < math.inf
         spl = float(outcome == "success") * geodesic / max(info["distance_m"], geodesic) if reachable else 0.0
         remaining = 0.0 if outcome == "success" else env.remaining_m()
+        remaining = remaining if math.isfinite(remaining) else None  # off the grown map: no path to report
     return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
                          spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family,
                          env.world.spec.name, goal, geodesic, spl, tuple(float(a) for a in action), remaining)

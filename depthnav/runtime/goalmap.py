@@ -36,7 +36,7 @@ KERNEL = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * _R + 1, 2 * _R + 1))
 class GoalMap:
     """An occupancy grid built from rays, and the subgoal toward a goal on it."""
 
-    def __init__(self, lookahead_m: float = 1.0, size_m: float = 40.0, reach_m: float = 3.0, replan_steps: int = 5):
+    def __init__(self, lookahead_m: float = 1.0, size_m: float = 40.0, reach_m: float = 3.0, replan_steps: int = 10):
         self.lookahead_m, self.cell_m, self.reach_m, self.replan_steps = lookahead_m, CELL_M, reach_m, replan_steps
         self.n = int(round(size_m / CELL_M))
         self.footprint = max(1, _R - 1)  # cells round the robot that it shows free
