@@ -373,8 +373,8 @@ class DepthNavEnv(gym.Env):
             self.frame_mapper.update(frame, pose.x, pose.y, pose.yaw)
         else:
             sensor = self.range_sensor
-            cx, cy = pose.x + sensor.mount_forward * math.cos(pose.yaw), pose.y + sensor.mount_forward * math.sin(pose.yaw)
-            self.goal_map.add_rays(cx, cy, pose.yaw, sensor.angles, ranges.astype(np.float64), ranges < sensor.max_range)
+            self.goal_map.add_view(pose.x, pose.y, pose.yaw, sensor.mount_forward, sensor.angles,
+                                   ranges.astype(np.float64), ranges < sensor.max_range)
         self.goal_input = self.goal_map.subgoal(self.goal, pose.x, pose.y)
         if self.observation.goal_map_sectors:
             self.map_sectors = self.goal_map.sectors(pose.x, pose.y, pose.yaw, self.observation.goal_map_sectors)

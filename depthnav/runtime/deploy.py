@@ -142,14 +142,15 @@ class Navigator:
             stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
         if self.goal_range_m is not None:
             goal = (float(goal[0]), float(goal[1]))
+            pose = tuple(float(v) for v in pose) if self.needs_pose else None
             if self.mapper:
-                goal = self._subgoal(stacked[0], goal, tuple(float(v) for v in pose))
+                goal = self._subgoal(stacked[0], goal, pose)
             values = goal_features(*goal, self.goal_range_m)
             if self.trail:
-                self.trail.update(float(pose[0]), float(pose[1]))
-                values = np.concatenate([values, self.trail.features(*(float(v) for v in pose))])
+                self.trail.update(pose[0], pose[1])
+                values = np.concatenate([values, self.trail.features(*pose)])
             if self.map_sectors:
-                values = np.concatenate([values, self.mapper.map.sectors(*(float(v) for v in pose), self.map_sectors)])
+                values = np.concatenate([values, self.mapper.map.sectors(*pose, self.map_sectors)])
             stacked = with_planes(stacked, values)
         return stacked[None]
 

@@ -83,6 +83,12 @@ class GoalMap:
     def occupied(self) -> np.ndarray:
         return self.logodds > 0
 
+    def add_view(self, x: float, y: float, yaw: float, mount_forward_m: float, bearings: np.ndarray,
+                 free_m: np.ndarray, hit: np.ndarray) -> None:
+        """add_rays from a sensor mount_forward_m ahead of the robot at pose (x, y, yaw)."""
+        self.add_rays(x + mount_forward_m * math.cos(yaw), y + mount_forward_m * math.sin(yaw), yaw, bearings,
+                      free_m, hit)
+
     def add_rays(self, x: float, y: float, yaw: float, bearings: np.ndarray, free_m: np.ndarray,
                  hit: np.ndarray) -> None:
         """Rays from (x, y) at `bearings` (radians, left positive) from heading `yaw`: floor free out to free_m, an
@@ -240,5 +246,4 @@ class FrameMapper:
         """Add the newest preprocessed frame seen from odometry pose (x, y, yaw)."""
         depth = self.frame_depth(frame, self.params)
         bearings, free, hit = frame_rays(depth, self.floor, self.ground, self.map.reach_m, self.fraction)
-        cx, cy = x + self.mount_forward_m * math.cos(yaw), y + self.mount_forward_m * math.sin(yaw)
-        self.map.add_rays(cx, cy, yaw, bearings, free, hit)
+        self.map.add_view(x, y, yaw, self.mount_forward_m, bearings, free, hit)
