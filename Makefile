@@ -24,8 +24,15 @@ test: $(STAMP)
 # four two-round DAgger students of it; the best of their eight round files on the same episodes behind the safety
 # stop and arc check is runs/student.pt. Run it again after an interruption: every part resumes.
 # `make train SEED=N` draws another set into runs/seedN/: teachers N..N+2, students N..N+3 (the recipe's spread)
+# The recipe's parts can be varied from the command line (issue 39's candidates are such diffs), e.g.
+# `make train TEACHER=curricula/experiments/teacher-wall-fast.yaml TEACHER_SET='--set stages.1.max_steps=1200000'
+# TEACHER_FILES='best_validation latest' STUDENT_PICK='--episodes 100 --finalists 2 --confirm-episodes 200'`.
 SEED ?= 0
 RUNS := $(if $(filter 0,$(SEED)),runs,runs/seed$(SEED))
+TEACHER ?= curricula/teacher-wall.yaml
+TEACHER_SET ?=
+TEACHER_FILES ?= best_validation
+STUDENT_PICK ?= --episodes 200
 TEACHER_SEEDS := $(shell seq $(SEED) $$(($(SEED) + 2)))
 SEEDS := $(shell seq $(SEED) $$(($(SEED) + 3)))
 ROUNDS := 0 1
@@ -35,9 +42,9 @@ train: $(STAMP)
 	for s in $(TEACHER_SEEDS); do \
 		if grep -qs '"finished": true' $(RUNS)/teacher-seed$$s/summary.json; then continue; fi; \
 		if test -d $(RUNS)/teacher-seed$$s; then $(BIN)/depthnav resume $(RUNS)/teacher-seed$$s || exit 1; \
-		else $(BIN)/depthnav train curricula/teacher-wall.yaml --seed $$s --run-dir $(RUNS)/teacher-seed$$s || exit 1; fi; \
+		else $(BIN)/depthnav train $(TEACHER) $(TEACHER_SET) --seed $$s --run-dir $(RUNS)/teacher-seed$$s || exit 1; fi; \
 	done
-	test -f $(RUNS)/teacher.pt || $(BIN)/depthnav pick $(foreach s,$(TEACHER_SEEDS),$(RUNS)/teacher-seed$(s)/checkpoints/best_validation.pt) \
+	test -f $(RUNS)/teacher.pt || $(BIN)/depthnav pick $(foreach s,$(TEACHER_SEEDS),$(foreach f,$(TEACHER_FILES),$(RUNS)/teacher-seed$(s)/checkpoints/$(f).pt)) \
 		--out $(RUNS)/teacher.pt --episodes 200 --seed 60 --sim fast --workers 2 --json $(RUNS)/pick-teacher.json
 	for s in $(SEEDS); do \
 		if test -f $(RUNS)/student-seed$$s/summary.json; then continue; fi; \
@@ -46,7 +53,7 @@ train: $(STAMP)
 			--teacher $(RUNS)/teacher.pt || exit 1; fi; \
 	done
 	test -f $(RUNS)/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),$(foreach r,$(ROUNDS),$(RUNS)/student-seed$(s)/rounds/round$(r).pt)) \
-		--out $(RUNS)/student.pt --episodes 200 --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick.json
+		--out $(RUNS)/student.pt $(STUDENT_PICK) --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick.json
 
 # The pointgoal policy (docs/model.md#pointgoal): the goal-map teacher (curricula/teacher-pointgoal.yaml, its last
 # checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the best of the student's
