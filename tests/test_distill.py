@@ -287,3 +287,28 @@ def test_a_pointgoal_students_stored_config_keeps_the_teachers_goal_and_memory()
     assert collected.observation_space.shape == evaluated.observation_space.shape == (1 + 2 + 3 + 4 + 8, 27, 64)
     collected.close()
     evaluated.close()
+
+
+def test_collection_behind_the_stop_drives_the_students_steps_through_it(tmp_path):
+    """collect_behind_stop: a student that drives straight on at full speed into the maze's walls is turned in place
+    by its safety stop while collecting (the previous command's planes show the stop's turns), and its rounds meet
+    fewer collisions; without it, collection drives the raw command. The flag needs a stop."""
+    from depthnav.config.schema import SafetyConfig
+    from depthnav.rl.distill import _collect, _load_teacher
+
+    teacher_path = save_policy(tmp_path / "teacher.pt", "ranges")
+    base = DistillConfig(teacher=str(teacher_path), worlds=("maze",), sim="fast", network=NetworkConfig(fc1=32, fc2=32),
+                         action_planes=True, safety=SafetyConfig(stop_m=0.4))
+    student = ActorCritic(base.network, (3, 27, 64), base.task.v_max, base.task.w_max)
+    with torch.no_grad():  # straight on at full speed whatever it sees
+        student.actor_head.weight.zero_()
+        student.actor_head.bias[:2] = torch.tensor([10.0, 0.0])
+    state = {"shape": (3, 27, 64), "weights": student.state_dict()}
+    payload = _load_teacher(base)
+    runs = {flag: _collect((replace(base, collect_behind_stop=flag), payload, state, 0.0, 7, 600)) for flag in (False, True)}
+    turn_planes = {flag: np.abs(obs[:, 2, 0, 0].astype(np.float32)) for flag, (obs, _, _) in runs.items()}
+    assert turn_planes[False].max() < 0.01  # the raw student never turns
+    assert turn_planes[True].max() > 0.99  # the stop turns it in place at full rate
+    assert runs[True][2]["collisions"] < runs[False][2]["collisions"]
+    with pytest.raises(Invalid, match="needs the student.s stop"):
+        DistillConfig(teacher=str(teacher_path), collect_behind_stop=True)

@@ -61,9 +61,11 @@ class DistillConfig:
     preprocess: PreprocessConfig = field(default_factory=PreprocessConfig)
     task: TaskConfig = field(default_factory=TaskConfig)
     generator: Optional[GeneratorConfig] = None
-    # the student's safety stop in its validation checks, its eval and export (runtime/safety.py); never in
-    # collection, where the teacher's labels must answer the student's own states
+    # the student's safety stop in its validation checks, its eval and export (runtime/safety.py)
     safety: SafetyConfig = field(default_factory=SafetyConfig)
+    # the student's own steps in collection go through that stop too, so the rounds visit the states the student
+    # meets where it is deployed (behind the stop, e.g. its turns in place beside walls); labels stay the teacher's
+    collect_behind_stop: bool = False
 
     def __post_init__(self) -> None:
         check(self.rounds >= 1, "rounds", f"must be >= 1, got {self.rounds}")
@@ -80,6 +82,8 @@ class DistillConfig:
         check(self.action_dropout == 0 or self.action_planes, "action_dropout", "needs action_planes: true")
         check(self.keyframe_weight >= 0, "keyframe_weight", f"must be >= 0, got {self.keyframe_weight}")
         check(self.keyframe_weight == 0 or self.action_planes, "keyframe_weight", "needs action_planes: true")
+        check(not self.collect_behind_stop or self.safety.stop_m > 0, "collect_behind_stop",
+              "needs the student's stop (safety.stop_m > 0)")
         # the student's run config cross-checks camera, preprocess and task (a crop as tall as the image), so such a
         # file is refused when it is read, not after the teacher loads
         self.student_run_config(ObservationConfig())

@@ -34,7 +34,7 @@ from ..config.distill import EXPERT, DistillConfig
 from ..config.schema import ObservationConfig, RunConfig, TaskConfig
 from ..config.strictyaml import build, load_yaml, to_dict
 from ..envs.baselines import GoalFieldExpert
-from ..envs.episodes import controller_for, eval_spec, evaluate
+from ..envs.episodes import controller_for, eval_spec, evaluate, safety_stop
 from ..envs.spec import EnvSpec
 from ..envs.workers import map_in_workers
 from ..errors import CheckpointError, RunDirError
@@ -104,6 +104,7 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
     student.load_state_dict(student_state["weights"])
     student.eval()
     rng = np.random.default_rng(seed)
+    stop = safety_stop(config.student_run_config(teacher.observation)) if config.collect_behind_stop else None
     envs = [_env(config, world, teacher, train=True) for world in config.worlds]
     obs_out = np.zeros((frames, *student.input_shape), np.float16)
     act_out = np.zeros((frames, 2), np.float32)
@@ -113,10 +114,14 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
         env = envs[episode % len(envs)]
         obs, _ = env.reset(seed=int(rng.integers(2**31)))
         teacher.reset(env)
+        if stop:
+            stop.reset()
         episode += 1
         drift = 0.0
         for step in range(config.episode_steps):
             label, mine = teacher.act(env), student.act_one(obs)
+            if stop:  # every step, so its memory of recent frames is whole
+                mine = stop.command(obs[0], mine)
             obs_out[n], act_out[n] = obs, label
             n += 1
             use_teacher = rng.random() < beta
@@ -127,6 +132,8 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
                     drift = rng.normal(0.0, config.turn_noise * config.task.w_max)
                 action[1] += drift  # the env clips to the velocity limits
             obs, _, terminated, truncated, info = env.step(action)
+            if stop:  # its remembered points move with what was driven
+                stop.last = tuple(float(a) for a in env.last_action)
             at_goal = teacher.ends_at_goal and env.world.in_goal(env.robot.pose.x, env.robot.pose.y)
             if terminated or truncated or at_goal or n >= frames:
                 stats["collisions"] += int(info["collision"] is not None)  # a goal_reward task also terminates
