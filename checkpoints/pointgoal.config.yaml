@@ -1,15 +1,18 @@
-teacher: runs/teacher-pointgoal.pt
+teacher: checkpoints/teacher-pointgoal.pt
 expert_behind_m: 0.0
 worlds:
 - procedural:goal-train
 - procedural:goal-train
 - maze
-rounds: 3
+rounds: 6
 frames_per_round: 40000
 beta:
 - 1.0
 - 0.5
 - 0.25
+- 0.0
+- 0.0
+- 0.0
 epochs: 3
 lr: 0.001
 batch_size: 256
@@ -109,6 +112,7 @@ task:
   step_penalty: 0.0
 generator: null
 safety:
-  stop_m: 0.0
+  stop_m: 0.4
   pixels: 3
-  horizon_s: 0.0
+  horizon_s: 2.0
+collect_behind_stop: true

@@ -3,7 +3,9 @@
 # (curricula/teacher-pointgoal.yaml), on the pointgoal worlds, validated on goal-validation. The student takes the
 # teacher's memory settings: its own goal map, built from its depth frames as the Navigator builds it on the robot,
 # gives the goal's three planes (down the way to the goal) and eight planes of the map round it. Its teacher:
-# checkpoints/teacher-pointgoal.pt (make train-goal passes its own with --teacher).
+# checkpoints/teacher-pointgoal.pt (make train-goal passes its own with --teacher). The student's own collection
+# steps go through its safety stop and arc check (collect_behind_stop), so the rounds label the states it meets
+# deployed: goal-validation 200 behind the stop, round 2 75.5% against 69.0% collecting without it (seed 0).
 extends: student-early.yaml
 teacher: checkpoints/teacher-pointgoal.pt
 rounds: 3
@@ -14,3 +16,5 @@ task:
   kind: pointgoal
   goal_geodesic_m: [3.0, 15.0]
   max_episode_steps: 1000
+safety: {stop_m: 0.4, horizon_s: 2.0}
+collect_behind_stop: true
