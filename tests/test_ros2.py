@@ -223,7 +223,7 @@ def test_ctrl_c_and_sigterm_send_zero(drive, exported):
     assert peer.commands[-1][2][0] > 0
     proc.send_signal(signal.SIGTERM)
     peer.wait(lambda: peer.commands[-1][2] == (0.0, 0.0), 10)
-    proc.wait(timeout=10)
+    proc.wait(timeout=30)  # DDS's shutdown once took over 10 s in a full suite (passes alone in ~1 s)
     assert proc.returncode == 143 and "Traceback" not in proc.stderr.read()
 
 
