@@ -1,9 +1,9 @@
 """DAgger: distil the privileged ranges teacher into the paper's depth CNN (issue 10, step 2).
 
 Each round, worker processes drive the depth env with a mixture of teacher and student (each step the
-teacher's action with probability beta, else the student's, behind its safety stop with collect_behind_stop), and
-label every frame the student saw with the teacher's deterministic action on the same state (Ross et al. 2011; Learning by Cheating,
-Chen et al. 2019). The student (the paper's actor CNN on exactly the deploy pipeline's input) is then
+teacher's action with probability beta, else the student's, behind its safety stop with collect_behind_stop),
+and label every frame the student saw with the teacher's deterministic action on the same state (Ross et al.
+2011; Learning by Cheating, Chen et al. 2019). The student (the paper's actor CNN on exactly the deploy pipeline's input) is then
 trained by supervised regression on the aggregate of all rounds: MSE between its squashed mean action
 and the teacher's, each scaled to [0, 1] x [-1, 1], plus a small pull of its std toward `student_std`
 so PPO fine-tuning starts with sane exploration. After each round the student is evaluated on the
