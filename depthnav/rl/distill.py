@@ -3,11 +3,11 @@
 Each round, worker processes drive the depth env with a mixture of teacher and student (each step the
 teacher's action with probability beta, else the student's, behind its safety stop with collect_behind_stop),
 and label every frame the student saw with the teacher's deterministic action on the same state (Ross et al.
-2011; Learning by Cheating, Chen et al. 2019). The student (the paper's actor CNN on exactly the deploy pipeline's input) is then
-trained by supervised regression on the aggregate of all rounds: MSE between its squashed mean action
-and the teacher's, each scaled to [0, 1] x [-1, 1], plus a small pull of its std toward `student_std`
-so PPO fine-tuning starts with sane exploration. After each round the student is evaluated on the
-validation split; the best round's student is `student.pt` (chosen on validation only).
+2011; Learning by Cheating, Chen et al. 2019). The student (the paper's actor CNN on exactly the deploy
+pipeline's input) is then trained by supervised regression on the aggregate of all rounds: MSE between its
+squashed mean action and the teacher's, each scaled to [0, 1] x [-1, 1], plus a small pull of its std toward
+`student_std` so PPO fine-tuning starts with sane exploration. After each round the student is evaluated on
+the validation split; the best round's student is `student.pt` (chosen on validation only).
 
 Each round's frames and labels are kept in the run's `data/` and its end state (student, optimizer, torch RNG,
 rows, pick) in `latest.pt`, so `depthnav resume` continues a stopped run after its last finished round, to
