@@ -63,6 +63,7 @@ def test_success_collision_and_timeout_on_purpose(corridor):
     short = ev.eval_spec(None, corridor, 2.0).make()
     idle = ev.run_episode(short, Constant(0.0, 0.0), seed=1)
     assert idle.outcome == "timeout" and idle.steps == 20
+    assert idle.longest_standstill_s == pytest.approx(2.0) and crash.longest_standstill_s == 0.0  # held still throughout
     from depthnav.config.schema import RunConfig, StageConfig, TaskConfig
 
     goal_task = RunConfig(stages=(StageConfig(name="s", world=corridor, max_steps=1),), task=TaskConfig(goal_reward=100.0))
@@ -307,14 +308,16 @@ def test_the_failure_breakdown_reads_the_situation_of_each_failure():
     from depthnav.envs.episodes import EpisodeResult
     from depthnav.evaluation.evaluate import failures
 
-    def episode(outcome, command, remaining, goal=(5.0, 0.0), geodesic=5.5):
+    def episode(outcome, command, remaining, goal=(5.0, 0.0), geodesic=5.5, stood=0.0):
         return EpisodeResult(0, outcome, 10, 1.0, 1.0, 0.1, False, None, None, (0.0, 0.0, 0.0), goal=goal,
-                             geodesic_m=geodesic, spl=0.0, last_command=command, remaining_m=remaining)
+                             geodesic_m=geodesic, spl=0.0, last_command=command, remaining_m=remaining,
+                             longest_standstill_s=stood)
 
-    out = failures([episode("collision", (0.0, 0.5), 4.0), episode("collision", (0.2, 0.1), 4.0),
-                    episode("collision", (0.01, -0.5), 2.0), episode("timeout", (0.0, 0.0), 0.8),
-                    episode("timeout", (0.1, 0.0), 7.0), episode("success", (0.2, 0.0), 0.0, geodesic=10.0)])
+    out = failures([episode("collision", (0.0, 0.5), 4.0, stood=30.0), episode("collision", (0.2, 0.1), 4.0),
+                    episode("collision", (0.01, -0.5), 2.0, stood=9.9), episode("timeout", (0.0, 0.0), 0.8, stood=60.0),
+                    episode("timeout", (0.1, 0.0), 7.0), episode("success", (0.2, 0.0), 0.0, geodesic=10.0, stood=20.0)])
     assert out["collisions_turning_in_place"] == 2 and out["collisions_driving"] == 1
+    assert out["failures_after_standing_still"] == {"collision": 1, "timeout": 1}  # successes do not count
     assert out["timeouts_by_remaining_m"] == {"<1.5": 1, "1.5-5": 0, ">=5": 1}
     assert out["success_by_detour"]["<1.2"] == {"success": 0, "episodes": 5}  # 5.5 m for 5 m of line
     assert out["success_by_detour"][">=1.6"] == {"success": 1, "episodes": 1}  # 10 m for 5 m

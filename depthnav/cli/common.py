@@ -115,6 +115,9 @@ def print_report(report: dict) -> None:
             ("timeouts by path left", f"<1.5 m {left['<1.5']}, 1.5-5 m {left['1.5-5']}, >=5 m {left['>=5']}"),
             ("success by detour (path / line)", ", ".join(f"{k} {v['success']}/{v['episodes']}"
                                                           for k, v in fail["success_by_detour"].items()))]
+    stood = fail.get("failures_after_standing_still") or {}
+    if any(stood.values()):
+        rows.append(("failures after standing still >= 10 s", f"collisions {stood['collision']}, timeouts {stood['timeout']}"))
     for k, v in rows:
         table.add_row(k, v)
     console.print(table)

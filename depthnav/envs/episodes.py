@@ -88,6 +88,7 @@ class EpisodeResult:
     spl: float | None = None  # pointgoal: success x geodesic / max(path, geodesic) (Anderson et al. 2018)
     last_command: tuple[float, float] | None = None  # (v, w) of the last step: a collision driving or turning in place
     remaining_m: float | None = None  # pointgoal: shortest path left from where the episode ended
+    longest_standstill_s: float = 0.0  # the longest the executed command held the robot still (neither driving nor turning)
 
 
 def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Callable | None = None) -> EpisodeResult:
@@ -96,14 +97,17 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
     spawn = info["pose"]
     trajectory = [spawn[:2]]
     abs_w, spin_steps, outcome, steps = 0.0, 0, "timeout", 0
+    standing = longest_standing = 0  # steps in a row (and the most of them) with the robot held still
     hit_class = collision = None
-    v_max = env.task.v_max
+    v_max, w_max = env.task.v_max, env.task.w_max
     while True:
         action = np.clip(controller.act(obs, env), env.action_space.low, env.action_space.high)
         obs, _, _, truncated, info = env.step(action)
         steps += 1
         abs_w += abs(float(action[1]))
         spin_steps += float(action[0]) < 0.1 * v_max and abs(float(action[1])) > 0.2
+        standing = standing + 1 if float(action[0]) < 0.1 * v_max and abs(float(action[1])) < 0.1 * w_max else 0
+        longest_standing = max(longest_standing, standing)
         trajectory.append(info["pose"][:2])
         if on_step:
             on_step(env, obs, info)
@@ -125,7 +129,8 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
         remaining = remaining if math.isfinite(remaining) else None  # off the grown map: no path to report
     return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
                          spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family,
-                         env.world.spec.name, goal, geodesic, spl, tuple(float(a) for a in action), remaining)
+                         env.world.spec.name, goal, geodesic, spl, tuple(float(a) for a in action), remaining,
+                         longest_standing * env.dt)
 
 
 def eval_spec(config: RunConfig | None, world: str, time_limit_s: float, sim: str = "pybullet") -> EnvSpec:
