@@ -25,8 +25,8 @@ test: $(STAMP)
 # stop and arc check is runs/student.pt. Run it again after an interruption: every part resumes.
 # `make train SEED=N` draws another set into runs/seedN/: teachers N..N+2, students N..N+3 (the recipe's spread)
 # The recipe's parts can be varied from the command line (issue 39's candidates are such diffs), e.g.
-# `make train TEACHER=curricula/experiments/teacher-wall-fast.yaml TEACHER_SET='--set stages.1.max_steps=1200000'
-# TEACHER_FILES='best_validation latest' STUDENT_PICK='--episodes 100 --finalists 2 --confirm-episodes 200'`.
+# `make train TEACHER=curricula/teacher-fast.yaml TEACHER_FILES='best_validation latest'
+# STUDENT_PICK='--episodes 100 --finalists 2 --confirm-episodes 200'`.
 SEED ?= 0
 RUNS := $(if $(filter 0,$(SEED)),runs,runs/seed$(SEED))
 TEACHER ?= curricula/teacher-wall.yaml
