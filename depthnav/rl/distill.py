@@ -206,8 +206,8 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
     probe.close()
     student = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
     optimizer = torch.optim.Adam(student.actor_parameters(), lr=config.lr)
-    data_obs: list[np.ndarray] = []
-    data_act: list[np.ndarray] = []
+    share = -(-config.frames_per_round // config.workers)
+    data = RoundData(config.rounds * share * config.workers, shape)
     rows: list[dict] = []
     best, first = -1.0, 0
     if state is not None:
@@ -219,33 +219,29 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
         torch.set_rng_state(saved["torch_rng"])
         rows, best, first = list(saved["rows"]), float(saved["best"]), int(saved["round"]) + 1
         for rnd in range(first):
-            obs, act = _load_round(run_dir, rnd)
-            data_obs.append(obs)
-            data_act.append(act)
+            data.add(*_load_round(run_dir, rnd))
     for rnd in range(first, config.rounds):
         started = time.perf_counter()
         beta = config.beta[min(rnd, len(config.beta) - 1)]
         weights = {"shape": shape, "weights": {k: v.clone() for k, v in student.state_dict().items()}}
-        share = -(-config.frames_per_round // config.workers)
         jobs = [(config, teacher_file, weights, beta, config.seed * 1000 + rnd * 16 + w, share)
                 for w in range(config.workers)]
         parts = list(map_in_workers(_collect, jobs, config.workers, "a DAgger collection worker",
                                    doing=lambda job: f"round {rnd}'s collection"))
         collect_s = time.perf_counter() - started
-        data_obs.append(np.concatenate([p[0] for p in parts]))
-        data_act.append(np.concatenate([p[1] for p in parts]))
-        _save_round(run_dir, rnd, data_obs[-1], data_act[-1])
+        _save_round(run_dir, rnd, *data.add(np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])))
         episodes = sum(p[2]["episodes"] for p in parts)
         collisions = sum(p[2]["collisions"] for p in parts)
+        del parts  # the round is in `data` now
         t0 = time.perf_counter()
-        loss = _fit(student, optimizer, np.concatenate(data_obs), np.concatenate(data_act), config)
+        loss = _fit(student, optimizer, *data.all(), config)
         fit_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         outcomes = _validate(config, student, student_config)
         val_s = time.perf_counter() - t0
         success = float(np.mean([o == "success" for o in outcomes]))
         collision = float(np.mean([o == "collision" for o in outcomes]))
-        row = {"round": rnd, "beta": beta, "frames": int(sum(len(a) for a in data_act)), "episodes": episodes,
+        row = {"round": rnd, "beta": beta, "frames": data.filled, "episodes": episodes,
                "collision_episodes": collisions, "loss": round(loss, 6), "val_success": success,
                "val_collision": collision, "collect_s": round(collect_s, 1), "fit_s": round(fit_s, 1),
                "val_s": round(val_s, 1)}
@@ -269,6 +265,28 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
     shutil.rmtree(run_dir / "data", ignore_errors=True)  # the aggregate (~190 MB a round of 40k frames) is done with
     distill_curve(rows, run_dir / "distill_curve.png")
     return summary
+
+
+class RoundData:
+    """Every round's frames and labels in one array allocated for all rounds up front: a fit reads them without a
+    concatenated copy (the pointgoal student's 1.9 GB rounds, six of them, needed twice their size that way). The
+    pages are touched only as rounds fill them."""
+
+    def __init__(self, capacity: int, shape: tuple[int, ...]):
+        self.obs = np.empty((capacity, *shape), np.float16)
+        self.actions = np.empty((capacity, 2), np.float32)
+        self.filled = 0
+
+    def add(self, obs: np.ndarray, actions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Append a round's frames and labels; returns them as stored (views)."""
+        start, self.filled = self.filled, self.filled + len(obs)
+        if self.filled > len(self.obs):
+            raise ValueError(f"a round of {len(obs)} frames overflows the {len(self.obs)} allocated for all rounds")
+        self.obs[start : self.filled], self.actions[start : self.filled] = obs, actions
+        return self.obs[start : self.filled], self.actions[start : self.filled]
+
+    def all(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.obs[: self.filled], self.actions[: self.filled]
 
 
 def _save_round(run_dir: Path, rnd: int, obs: np.ndarray, actions: np.ndarray) -> None:
