@@ -122,39 +122,6 @@ class Straight:
         return np.array([CONFIG.task.v_max, 0.0], np.float32)
 
 
-def test_a_command_that_holds_the_robot_still_becomes_a_short_turn_toward_the_open_side():
-    from depthnav.runtime.deploy import safety_stop as contract_stop
-    from depthnav.runtime.safety import UNSTICK_TURN_S
-
-    still, creep = np.array([0.0, 0.0], np.float32), np.array([0.01, 0.02], np.float32)
-    scene = floor_scene()
-    scene[:19, 40:] = 0.8  # a wall near on the right: the open side is the left
-    seen = frame(scene)
-    off = safety_stop(CONFIG)
-    assert all(off.command(seen, still) is still for _ in range(50))  # off by default
-    cfg = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, unstick_s=1.0))
-    turn = int(round(UNSTICK_TURN_S * CONFIG.task.control_hz))
-    q = pipeline_params(CONFIG.camera, PRE)
-    contract = {"safety": {"stop_m": 0.4, "pixels": 3, "horizon_s": 0.0, "unstick_s": 1.0, "footprint_m": [0.138, 0.178]},
-                "camera": {"width": 640, "height": 360, "hfov_deg": CONFIG.camera.hfov_deg, "vfov_deg": CONFIG.camera.vfov_deg,
-                           "tilt_down_deg": CONFIG.camera.tilt_deg, "mount_height_m": CONFIG.camera.mount_height_m,
-                           "mount_forward_m": CONFIG.camera.mount_forward_m},
-                "limits": {"w_max": W_MAX}, "control_hz": CONFIG.task.control_hz}
-    for stop in (safety_stop(cfg), contract_stop(contract, q)):  # the eval controller's and the robot's
-        out = [stop.command(seen, creep if i % 2 else still).tolist() for i in range(10 + turn + 5)]
-        assert out[:9] == [still.tolist() if i % 2 == 0 else pytest.approx(creep.tolist()) for i in range(9)]
-        assert out[9 : 9 + turn] == [[0.0, W_MAX]] * turn  # still for 1 s: a turn to the open left for UNSTICK_TURN_S
-        assert out[9 + turn][1] != W_MAX and stop.unstuck == 1  # then the policy again
-        # a turn the policy (or the stop) commands ends it, and a drive resets the count
-        stop.reset()
-        for _ in range(10):
-            stop.command(seen, still)
-        left = np.array([0.0, -W_MAX], np.float32)
-        assert stop.command(seen, left) is left and stop.unstick_left == 0
-        drive = np.array([0.2, 0.0], np.float32)
-        assert stop.command(seen, drive) is drive and stop.still == 0
-
-
 def test_in_the_env_it_turns_a_straight_driver_away_from_what_it_would_hit():
     spec = EnvSpec("corridor", CONFIG.camera, PRE, replace(CONFIG.task, max_episode_steps=300), train=False, sim="fast")
     env = spec.make()
@@ -178,7 +145,7 @@ def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_doe
     path = tmp_path / "policy.pt"
     ckpt.save(path, ckpt.policy_payload(policy, config))
     contract = export(path, tmp_path / "export", frames=4, int8=False)
-    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s, "unstick_s": 0.0,
+    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s,
                                   "footprint_m": [0.138, 0.178]}
     nav = Navigator.from_export(tmp_path / "export")
     controller = LearnedController(policy, safety=safety_stop(config))

@@ -290,22 +290,18 @@ class ObservationConfig:
 class SafetyConfig:
     """The safety stop between a depth policy and the motors, in evaluation and on the robot (runtime/safety.py):
     a turn in place while at least `pixels` obstacle pixels ahead read nearer than `stop_m`; with `horizon_s` > 0 a
-    command whose arc over horizon_s meets obstacles seen in recent frames is straightened or turned away; with
-    `unstick_s` > 0 commands that held the robot still that long become a short turn in place. Used while collecting
-    only where a distillation asks (collect_behind_stop). stop_m 0: off."""
+    command whose arc over horizon_s meets obstacles seen in recent frames is straightened or turned away. Not used in
+    training; in DAgger collection only where a distillation file asks (collect_behind_stop). stop_m 0: off."""
 
     stop_m: float = 0.0
     pixels: int = 3
     horizon_s: float = 0.0
-    unstick_s: float = 0.0
 
     def __post_init__(self) -> None:
         check(0 <= self.stop_m <= 2.0, "stop_m", f"must be in [0, 2] m (0: off), got {self.stop_m}")
         check(self.pixels >= 1, "pixels", f"must be >= 1, got {self.pixels}")
         check(0 <= self.horizon_s <= 5.0, "horizon_s", f"must be in [0, 5] s (0: off), got {self.horizon_s}")
         check(self.horizon_s == 0 or self.stop_m > 0, "horizon_s", "needs the stop itself (stop_m > 0)")
-        check(0 <= self.unstick_s <= 60.0, "unstick_s", f"must be in [0, 60] s (0: off), got {self.unstick_s}")
-        check(self.unstick_s == 0 or self.stop_m > 0, "unstick_s", "needs the stop itself (stop_m > 0)")
 
 
 @dataclass(frozen=True)

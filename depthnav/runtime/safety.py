@@ -16,13 +16,6 @@ arcing into it, the middle sectors never seeing it, and the brick's near part be
 (results/probe_stop.py). A rule on the outer sectors alone (straighten any turn toward near pixels there) traded
 its brick collisions for others: it blocks turns away from a person with a wall on the other side.
 
-With `unstick_s` > 0, a command that has held the robot still (slower than STILL_V, turning less than a tenth of
-w_max) for unstick_s becomes a turn in place at full rate for UNSTICK_TURN_S, toward the more open half of the image,
-the same way each time until the robot drives again. Why: a DAgger student regresses the mean of its teacher's
-actions, and where the teacher turns either way (a dead end, a goal behind) the mean is to stand still; the frame
-then never changes, nor the command (the pointgoal student stood still for 9-113 s before 9 of its 22 turning
-collisions on 200 goal-validation episodes, a probe).
-
 Numpy only: the eval controller (evaluation/evaluate.py) and the torch-free robot runtime (deploy.Navigator)
 run this same code, the Navigator from the parameters the export contract stores.
 """
@@ -42,8 +35,6 @@ TURNING = 0.1  # the policy "turns" when |w| exceeds this share of w_max
 MARGIN_M = 0.03  # the arc check's clearance around the robot's footprint
 STEPS_PER_S = 10  # the arc check's poses per second of its horizon
 REACH_M = 1.0  # the arc check remembers obstacle pixels this near
-STILL_V = 0.02  # m/s: slower than this (a tenth of the Burger's top speed) and not turning, the robot is held still
-UNSTICK_TURN_S = 1.0  # how long the unstick turn lasts (at w_max 0.5 rad/s, ~29 deg)
 
 
 def row_tangents(params: PipelineParams, camera_rows: int, vfov_deg: float) -> np.ndarray:
@@ -93,7 +84,7 @@ def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, cont
     floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
     ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
     return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("horizon_s", 0.0), ground,
-                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz, safety.get("unstick_s", 0.0))
+                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
 
 
 class SafetyStop:
@@ -101,17 +92,11 @@ class SafetyStop:
 
     def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float,
                  horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
-                 mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1,
-                 unstick_s: float = 0.0):
+                 mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
         self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
         self.dt = dt
-        self.unstick_steps = int(round(unstick_s / dt))  # 0: off
-        self.still = 0  # commands in a row that held the robot still
-        self.unstick_left = 0  # steps of the unstick turn still to go
-        self.unstick_turn = 0.0  # its direction (+1 left, -1 right), kept until the robot drives; 0: none yet
-        self.unstuck = 0  # unstick turns since construction (a diagnostic)
         self.points = np.zeros((2, 0))  # the arc check's ground points of recent frames, oldest first
         self.counts: list[int] = []  # how many of them each frame gave
         self.last = (0.0, 0.0)  # the command returned last (v, w)
@@ -121,7 +106,6 @@ class SafetyStop:
 
     def reset(self) -> None:
         self.turn, self.points, self.counts, self.last = 0.0, np.zeros((2, 0)), [], (0.0, 0.0)
-        self.still, self.unstick_left, self.unstick_turn = 0, 0, 0.0
 
     def command(self, frame: np.ndarray, action: np.ndarray) -> np.ndarray:
         """The command to execute for the policy's `action` (v, w) on `frame` (the newest preprocessed frame)."""
@@ -144,31 +128,8 @@ class SafetyStop:
                     self.turn = 1.0 if free[:, : width // 2].mean() > free[:, width // 2 :].mean() else -1.0
             self.fired += 1
             command = np.array([0.0, self.turn * self.w_max], np.float32)
-        if self.unstick_steps:
-            command = self._unstick(command, obstacle, depth)
         self.last = (float(command[0]), float(command[1]))
         return command
-
-    def _unstick(self, command: np.ndarray, obstacle: np.ndarray, depth: np.ndarray) -> np.ndarray:
-        """The command, or the unstick turn once commands have held the robot still for unstick_steps; a command
-        that drives or turns (the policy's or the stop's) ends the turn."""
-        if command[0] >= STILL_V:
-            self.unstick_turn = 0.0  # it drives: the next unstick may choose its side afresh
-        if command[0] >= STILL_V or abs(command[1]) >= TURNING * self.w_max:
-            self.still = self.unstick_left = 0
-            return command
-        if self.unstick_left == 0:
-            self.still += 1
-            if self.still < self.unstick_steps:
-                return command
-            if self.unstick_turn == 0.0:
-                free = np.where(obstacle, depth, OPEN_FAR_M)
-                half = depth.shape[1] // 2
-                self.unstick_turn = 1.0 if free[:, :half].mean() > free[:, half:].mean() else -1.0
-            self.still, self.unstick_left = 0, int(round(UNSTICK_TURN_S / self.dt))
-            self.unstuck += 1
-        self.unstick_left -= 1
-        return np.array([0.0, self.unstick_turn * self.w_max], np.float32)
 
     def _remember(self, obstacle: np.ndarray, depth: np.ndarray) -> None:
         """Keep this frame's near obstacle pixels as ground points (robot frame) beside those of the frames of the
