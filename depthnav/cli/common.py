@@ -117,7 +117,8 @@ def print_report(report: dict) -> None:
                                                           for k, v in fail["success_by_detour"].items()))]
     stood = fail.get("failures_after_standing_still") or {}
     if any(stood.values()):
-        rows.append(("failures after standing still >= 10 s", f"collisions {stood['collision']}, timeouts {stood['timeout']}"))
+        rows.append(("failures after standing still >= 10 s",
+                     f"collisions {stood['collision']}, timeouts {stood['timeout']}"))
     for k, v in rows:
         table.add_row(k, v)
     console.print(table)

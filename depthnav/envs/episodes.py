@@ -88,7 +88,7 @@ class EpisodeResult:
     spl: float | None = None  # pointgoal: success x geodesic / max(path, geodesic) (Anderson et al. 2018)
     last_command: tuple[float, float] | None = None  # (v, w) of the last step: a collision driving or turning in place
     remaining_m: float | None = None  # pointgoal: shortest path left from where the episode ended
-    longest_standstill_s: float = 0.0  # the longest the executed command held the robot still (neither driving nor turning)
+    longest_standstill_s: float = 0.0  # the longest the executed command held the robot still (no drive, no turn)
 
 
 def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Callable | None = None) -> EpisodeResult:

@@ -229,7 +229,8 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
         parts = list(map_in_workers(_collect, jobs, config.workers, "a DAgger collection worker",
                                    doing=lambda job: f"round {rnd}'s collection"))
         collect_s = time.perf_counter() - started
-        _save_round(run_dir, rnd, *data.add(np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])))
+        stored = data.add(np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts]))
+        _save_round(run_dir, rnd, *stored)
         episodes = sum(p[2]["episodes"] for p in parts)
         collisions = sum(p[2]["collisions"] for p in parts)
         del parts  # the round is in `data` now
