@@ -55,13 +55,13 @@ def test_fit_pulls_the_student_onto_the_teachers_actions():
     assert error() < 0.3 * before
 
 
-def fitted_turns(obs: np.ndarray, actions: np.ndarray, **options) -> torch.Tensor:
+def fitted_turns(obs: np.ndarray, actions: np.ndarray, goal_planes: int = 0, **options) -> torch.Tensor:
     """The turn rates a small student with command planes predicts on `obs` after 20 epochs of `_fit` on them."""
     config = DistillConfig(teacher="t.pt", epochs=20, lr=3e-3, network=NetworkConfig(fc1=32, fc2=32),
                            action_planes=True, **options)
     torch.manual_seed(1)
     student = ActorCritic(config.network, obs.shape[1:], config.task.v_max, config.task.w_max)
-    _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config)
+    _fit(student, torch.optim.Adam(student.actor_parameters(), lr=config.lr), obs, actions, config, goal_planes)
     with torch.no_grad():
         return student.squash(student.distribution(torch.from_numpy(obs.astype(np.float32))).mean)[:, 1]
 
@@ -77,6 +77,11 @@ def test_action_dropout_hides_the_command_planes_from_part_of_the_fit():
     turn = torch.from_numpy(w).float()
     errors = {p: float((fitted_turns(obs, actions, action_dropout=p) - turn).pow(2).mean()) for p in (0.0, 0.9)}
     assert errors[0.0] < 0.5 * errors[0.9]
+    # pointgoal: the goal's planes follow the command's; the dropout still hides the command (as much as without
+    # them), not the goal's last two planes
+    with_goal = np.concatenate([obs, np.full((256, 3, 27, 64), 0.3, np.float16)], 1)
+    hidden = float((fitted_turns(with_goal, actions, goal_planes=3, action_dropout=0.9) - turn).pow(2).mean())
+    assert hidden > 0.5 * errors[0.9] and errors[0.0] < 0.5 * hidden
     with pytest.raises(Invalid, match="action_planes"):
         DistillConfig(teacher="t.pt", action_dropout=0.5)
 

@@ -35,6 +35,7 @@ from ..config.schema import ObservationConfig, RunConfig, TaskConfig
 from ..config.strictyaml import build, load_yaml, to_dict
 from ..envs.baselines import GoalFieldExpert
 from ..envs.episodes import controller_for, eval_spec, evaluate, safety_stop
+from ..envs.pointgoal import goal_bounds
 from ..envs.spec import EnvSpec
 from ..envs.workers import map_in_workers
 from ..errors import CheckpointError, RunDirError
@@ -206,6 +207,7 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
     probe.close()
     student = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
     optimizer = torch.optim.Adam(student.actor_parameters(), lr=config.lr)
+    goal_planes = len(goal_bounds(student_config.observation)[0]) if student_config.task.kind == "pointgoal" else 0
     share = -(-config.frames_per_round // config.workers)
     data = RoundData(config.rounds * share * config.workers, shape)
     rows: list[dict] = []
@@ -235,7 +237,7 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
         collisions = sum(p[2]["collisions"] for p in parts)
         del parts  # the round is in `data` now
         t0 = time.perf_counter()
-        loss = _fit(student, optimizer, *data.all(), config)
+        loss = _fit(student, optimizer, *data.all(), config, goal_planes)
         fit_s = time.perf_counter() - t0
         t0 = time.perf_counter()
         outcomes = _validate(config, student, student_config)
@@ -307,12 +309,13 @@ def _load_round(run_dir: Path, rnd: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray, actions: np.ndarray,
-         config: DistillConfig) -> float:
+         config: DistillConfig, goal_planes: int = 0) -> float:
     """`epochs` passes of minibatch regression onto the teacher's actions; returns the last epoch's mean loss."""
     torch.set_num_threads(config.threads)
     student.train()
     target = normalized(torch.from_numpy(actions), config.task)
-    weight = keyframe_weights(obs, target, config.keyframe_weight, config.keyframe_on)
+    weight = keyframe_weights(obs, target, config.keyframe_weight, config.keyframe_on, goal_planes)
+    command = _command_planes(obs.shape[1], goal_planes)
     n = len(obs)
     losses = []
     for _ in range(config.epochs):
@@ -321,9 +324,9 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
         for start in range(0, n, config.batch_size):
             idx = order[start : start + config.batch_size]
             batch = torch.from_numpy(obs[idx.numpy()].astype(np.float32))
-            if config.action_dropout > 0:  # the last two channels are the command planes
+            if config.action_dropout > 0:
                 dropped = torch.rand(len(batch)) < config.action_dropout
-                batch[dropped, -2:] = 0.0
+                batch[dropped, command] = 0.0
             dist = student.distribution(batch)
             pred = normalized(student.squash(dist.mean), config.task)
             error = (pred - target[idx]).pow(2).sum(-1)
@@ -337,15 +340,21 @@ def _fit(student: ActorCritic, optimizer: torch.optim.Optimizer, obs: np.ndarray
     return float(np.mean(losses))
 
 
+def _command_planes(channels: int, goal_planes: int = 0) -> slice:
+    """Where a depth observation holds the previous command's two planes: after the frames, before the goal's
+    `goal_planes` (pointgoal: the goal's three and any memory sectors; env._with_planes appends them in that order)."""
+    return slice(channels - goal_planes - 2, channels - goal_planes)
+
+
 def keyframe_weights(obs: np.ndarray, target: torch.Tensor, keyframe_weight: float,
-                     on: Literal["command", "slowdown"] = "command") -> torch.Tensor | None:
+                     on: Literal["command", "slowdown"] = "command", goal_planes: int = 0) -> torch.Tensor | None:
     """Each frame's weight in the fit with keyframe weighting (None without: a plain mean, as before): 1 +
-    keyframe_weight x the squared distance of the (scaled) label from the previous command in the frame's last two
+    keyframe_weight x the squared distance of the (scaled) label from the previous command in the frame's command
     planes (`slowdown`: only the speed's drop below the previous one); 1 where those are both 0 (an episode's first
     frame, which has no previous command, or a standstill)."""
     if keyframe_weight == 0:
         return None
-    previous = torch.from_numpy(obs[:, -2:, 0, 0].astype(np.float32))
+    previous = torch.from_numpy(obs[:, _command_planes(obs.shape[1], goal_planes), 0, 0].astype(np.float32))
     fresh = (previous == 0).all(-1)
     if on == "slowdown":
         departure = (previous[:, 0] - target[:, 0]).clamp(min=0).pow(2)
