@@ -104,9 +104,10 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
         action = np.clip(controller.act(obs, env), env.action_space.low, env.action_space.high)
         obs, _, _, truncated, info = env.step(action)
         steps += 1
-        abs_w += abs(float(action[1]))
-        spin_steps += float(action[0]) < 0.1 * v_max and abs(float(action[1])) > 0.2
-        standing = standing + 1 if float(action[0]) < 0.1 * v_max and abs(float(action[1])) < 0.1 * w_max else 0
+        slow, turn = float(action[0]) < 0.1 * v_max, abs(float(action[1]))
+        abs_w += turn
+        spin_steps += slow and turn > 0.2
+        standing = standing + 1 if slow and turn < 0.1 * w_max else 0
         longest_standing = max(longest_standing, standing)
         trajectory.append(info["pose"][:2])
         if on_step:
