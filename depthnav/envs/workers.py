@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import signal
+import threading
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from concurrent.futures.process import BrokenProcessPool
@@ -23,12 +24,23 @@ def stops_held() -> Iterator[None]:
     """Ctrl-C and SIGTERM held back (delivered on exit) while worker processes start. Why: a stop that lands while
     the parent writes a spawned worker's start-up data cuts it short, and that worker prints a traceback of its
     own ("pickle data was truncated", seen once on a SIGTERM of a training run). A worker inherits the held mask
-    and releases it first thing."""
+    and releases it first thing. The mask holds the signal only for this thread: the kernel may hand it to another
+    (torch's, an executor's), whose C handler has the main thread run the Python one at once (a SIGTERM of distill
+    between a worker's spawn and its start-up data: "EOFError: Ran out of input"), so the main thread's handlers
+    only note a stop meanwhile and it is delivered on exit."""
     held = signal.pthread_sigmask(signal.SIG_BLOCK, STOPS)
+    noted: list[int] = []
+    handlers = {}
+    if threading.current_thread() is threading.main_thread():
+        handlers = {s: signal.signal(s, lambda signum, frame: noted.append(signum)) for s in STOPS}
     try:
         yield
     finally:
+        for s, handler in handlers.items():
+            signal.signal(s, handler)
         signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        for s in dict.fromkeys(noted):
+            signal.raise_signal(s)
 
 from ..errors import WorkerFailed
 
