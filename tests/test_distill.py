@@ -23,11 +23,11 @@ from depthnav.rl.policy import ActorCritic
 runner = CliRunner()
 
 
-def save_policy(path: Path, kind: str) -> Path:
-    config = RunConfig(stages=(StageConfig(name="s", world="maze", max_steps=1),), observation=ObservationConfig(kind=kind),
-                       network=NetworkConfig(fc1=32, fc2=32))
+def save_policy(path: Path, kind: str, seed: int = 0, **observation) -> Path:
+    config = RunConfig(stages=(StageConfig(name="s", world="maze", max_steps=1),),
+                       observation=ObservationConfig(kind=kind, **observation), network=NetworkConfig(fc1=32, fc2=32))
     shape = (35,) if kind == "ranges" else (1, 27, 64)
-    torch.manual_seed(0)
+    torch.manual_seed(seed)
     policy = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
     ckpt.save(path, ckpt.policy_payload(policy, config))
     return path
@@ -218,6 +218,32 @@ def test_distill_refuses_a_depth_teacher_and_bad_files(tmp_path):
     assert result.exit_code == 2 and "rounds" in result.output
     result = runner.invoke(app, ["distill", str(cfg), "--set", "round=2"])
     assert result.exit_code == 2 and "round: unknown key" in result.output
+
+
+def test_co_teachers_label_with_the_median_of_the_teachers_actions(tmp_path):
+    """Three teachers (seeds of one recipe): each label is the component-wise median of their three actions on the
+    same privileged observation; a co-teacher of another observation, or one beside the expert, is refused."""
+    from depthnav.errors import CheckpointError
+    from depthnav.rl.distill import _load_teacher, _teacher
+
+    files = [str(save_policy(tmp_path / f"t{seed}.pt", "ranges", seed)) for seed in range(3)]
+    config = DistillConfig(teacher=files[0], co_teachers=tuple(files[1:]), worlds=("maze",))
+    teacher = _teacher(config, _load_teacher(config))
+    obs = np.random.default_rng(0).random(35).astype(np.float32)
+
+    class Env:
+        def privileged_obs(self):
+            return obs
+
+    actions = np.stack([load_policy(Path(f))[0].act_one(obs) for f in files])
+    assert not np.allclose(actions[0], actions[1])  # the seeds differ, so the median is a real vote
+    assert teacher.act(Env()) == pytest.approx(np.median(actions, axis=0))
+    other = str(save_policy(tmp_path / "other.pt", "ranges", 3, history=2))
+    mixed = replace(config, co_teachers=(other,))
+    with pytest.raises(CheckpointError, match="co_teachers must share it"):
+        _teacher(mixed, _load_teacher(mixed))
+    with pytest.raises(Invalid, match="policy teacher"):
+        DistillConfig(teacher="expert", co_teachers=(files[1],))
 
 
 def test_turn_noise_perturbs_the_driving_and_is_checked(tmp_path):

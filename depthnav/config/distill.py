@@ -20,6 +20,9 @@ EXPERT = "expert"  # the map planner's cost-to-go field (GoalFieldExpert): groun
 @dataclass(frozen=True)
 class DistillConfig:
     teacher: str  # a checkpoint trained with observation.kind: ranges, or `expert` (EXPERT below)
+    # more ranges teachers of the same observation (other seeds of the teacher's recipe): the label is then the
+    # component-wise median of all the teachers' actions (distill.py's _PolicyTeacher)
+    co_teachers: tuple[str, ...] = ()
     expert_behind_m: float = 0.0  # teacher expert: the floor behind the robot it avoids (GoalFieldExpert.behind_m)
     worlds: tuple[str, ...] = ("maze", "corridor", "procedural:train")  # each worker cycles these per episode
     rounds: int = 6
@@ -77,6 +80,7 @@ class DistillConfig:
                      "turn_noise_hold"):
             check(getattr(self, name) >= 1, name, f"must be >= 1, got {getattr(self, name)}")
         check(self.lr > 0 and self.student_std > 0, "lr", "lr and student_std must be > 0")
+        check(not self.co_teachers or self.teacher != EXPERT, "co_teachers", "needs a policy teacher, not the expert")
         check(self.expert_behind_m >= 0, "expert_behind_m", f"must be >= 0 m, got {self.expert_behind_m}")
         check(0 <= self.action_dropout < 1, "action_dropout", f"must be in [0, 1), got {self.action_dropout}")
         check(self.action_dropout == 0 or self.action_planes, "action_dropout", "needs action_planes: true")
@@ -113,7 +117,8 @@ def load_distill_config(path: Path, overrides: list[str] | None = None, seed: in
     if seed is not None:
         config = replace(config, seed=seed)
     if config.teacher != EXPERT:
-        config = replace(config, teacher=str(shipped(Path(config.teacher), "checkpoints")))
+        config = replace(config, teacher=str(shipped(Path(config.teacher), "checkpoints")),
+                         co_teachers=tuple(str(shipped(Path(f), "checkpoints")) for f in config.co_teachers))
     for i, world in enumerate(config.worlds):
         try:
             check_world(world)

@@ -54,20 +54,30 @@ def normalized(actions: torch.Tensor, task: TaskConfig) -> torch.Tensor:
 
 
 class _PolicyTeacher:
-    """A ranges policy checkpoint: its deterministic action on the env's privileged observation."""
+    """Ranges policy checkpoints: their deterministic action on the env's privileged observation; with more than
+    one (co_teachers, seeds of one recipe), the component-wise median of their actions (the mean of two), so one
+    seed's odd choice is outvoted where the others agree."""
 
-    def __init__(self, payload: dict, path: str):
-        self.policy, config = ckpt.policy_from(payload, Path(path))
-        if config.observation.kind != "ranges":
-            raise CheckpointError(f"{path}: not a ranges teacher (observation.kind is {config.observation.kind})")
-        self.observation, self.privileged = config.observation, True
+    def __init__(self, payloads: list[dict], paths: list[str]):
+        self.policies = []
+        for payload, path in zip(payloads, paths):
+            policy, config = ckpt.policy_from(payload, Path(path))
+            if config.observation.kind != "ranges":
+                raise CheckpointError(f"{path}: not a ranges teacher (observation.kind is {config.observation.kind})")
+            if self.policies and config.observation != self.observation:
+                raise CheckpointError(f"{path}: its observation differs from {paths[0]}'s; co_teachers must share it")
+            self.policies.append(policy)
+            self.observation = config.observation
+        self.privileged = True
         self.ends_at_goal = False  # it has an action everywhere: collection roams on past the goal as before
 
     def reset(self, env) -> None:
         pass
 
     def act(self, env) -> np.ndarray:
-        return self.policy.act_one(env.privileged_obs())
+        obs = env.privileged_obs()
+        actions = [policy.act_one(obs) for policy in self.policies]
+        return actions[0] if len(actions) == 1 else np.median(np.stack(actions), axis=0).astype(actions[0].dtype)
 
 
 class _ExpertTeacher:
@@ -86,21 +96,30 @@ class _ExpertTeacher:
         return self.expert.act(None, env)
 
 
-def _teacher(config: DistillConfig, payload: dict | None):
-    return _ExpertTeacher(config.task, config.expert_behind_m) if payload is None else _PolicyTeacher(payload, config.teacher)
+def _teacher(config: DistillConfig, payloads: list[dict] | None):
+    if payloads is None:
+        return _ExpertTeacher(config.task, config.expert_behind_m)
+    return _PolicyTeacher(payloads, [config.teacher, *config.co_teachers])
 
 
-def _load_teacher(config: DistillConfig) -> dict | None:
-    """The teacher's checkpoint payload (None for the map expert)."""
-    return None if config.teacher == EXPERT else ckpt.load(Path(config.teacher))
+def _load_teacher(config: DistillConfig) -> list[dict] | None:
+    """The teachers' checkpoint payloads, the teacher's first (None for the map expert)."""
+    return None if config.teacher == EXPERT else [ckpt.load(Path(f)) for f in (config.teacher, *config.co_teachers)]
+
+
+def _teacher_sha(config: DistillConfig) -> str | None:
+    """What resume checks the teachers against: the teacher file's sha256 (joined with the co_teachers')."""
+    if config.teacher == EXPERT:
+        return None
+    return "+".join(ckpt.sha256(Path(f)) for f in (config.teacher, *config.co_teachers))
 
 
 # -- collection (worker processes) ----------------------------------------------------------------------
 def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
     """One worker's share of a round: frames (float16) the student saw and the teacher's actions on them."""
-    config, teacher_file, student_state, beta, seed, frames = args
+    config, teacher_files, student_state, beta, seed, frames = args
     torch.set_num_threads(1)
-    teacher = _teacher(config, teacher_file)
+    teacher = _teacher(config, teacher_files)
     student = ActorCritic(config.network, student_state["shape"], config.task.v_max, config.task.w_max)
     student.load_state_dict(student_state["weights"])
     student.eval()
@@ -168,11 +187,11 @@ def _validate(config: DistillConfig, student: ActorCritic, student_config: RunCo
 def distill(config: DistillConfig, run_dir: Path, force: bool, report: Callable[[dict], None]) -> dict:
     """Run every DAgger round; write student.pt (best on validation), rounds/round<k>.pt (each round's student),
     latest.pt, metrics.csv, a curve PNG."""
-    teacher_file = _load_teacher(config)
-    _teacher(config, teacher_file)  # refuses a depth teacher before the run directory is touched
+    teacher_files = _load_teacher(config)
+    _teacher(config, teacher_files)  # refuses a depth teacher before the run directory is touched
     ckpt.fresh_run_dir(run_dir, force, "run directory exists; pass --force to start over (or depthnav resume it)")
     (run_dir / "config.yaml").write_text(yaml.safe_dump(to_dict(config), sort_keys=False))
-    return _rounds(config, run_dir, teacher_file, None, report)
+    return _rounds(config, run_dir, teacher_files, None, report)
 
 
 def is_distill_run(run_dir: Path) -> bool:
@@ -195,11 +214,11 @@ def resume_distill(run_dir: Path, report: Callable[[dict], None]) -> dict:
     return _rounds(config, run_dir, _load_teacher(config), state, report)
 
 
-def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, state: dict | None,
+def _rounds(config: DistillConfig, run_dir: Path, teacher_files: list[dict] | None, state: dict | None,
             report: Callable[[dict], None]) -> dict:
     """The rounds from the first unfinished one; each ends with its data, student.pt if best, then latest.pt."""
-    teacher = _teacher(config, teacher_file)
-    teacher_sha = None if teacher_file is None else ckpt.sha256(Path(config.teacher))
+    teacher = _teacher(config, teacher_files)
+    teacher_sha = _teacher_sha(config)
     torch.manual_seed(config.seed)
     student_config = config.student_run_config(teacher.observation)
     probe = _env(config, config.worlds[0], teacher, train=False)
@@ -226,7 +245,7 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_file: dict | None, sta
         started = time.perf_counter()
         beta = config.beta[min(rnd, len(config.beta) - 1)]
         weights = {"shape": shape, "weights": {k: v.clone() for k, v in student.state_dict().items()}}
-        jobs = [(config, teacher_file, weights, beta, config.seed * 1000 + rnd * 16 + w, share)
+        jobs = [(config, teacher_files, weights, beta, config.seed * 1000 + rnd * 16 + w, share)
                 for w in range(config.workers)]
         parts = list(map_in_workers(_collect, jobs, config.workers, "a DAgger collection worker",
                                    doing=lambda job: f"round {rnd}'s collection"))
