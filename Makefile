@@ -25,10 +25,10 @@ test: $(STAMP)
 # stop and arc check is runs/student.pt. Run it again after an interruption: every part resumes.
 # `make train SEED=N` draws another set into runs/seedN/: teachers N..N+2, students N..N+3 (the recipe's spread)
 # The recipe's parts can be varied from the command line (issue 39's candidates are such diffs), e.g.
-# `make train TEACHER=curricula/teacher-fast.yaml TEACHER_FILES='best_validation latest' TEACHER_PICK=per-seed
-# STUDENT_PICK='--episodes 100 --finalists 2 --confirm-episodes 200'`. TEACHER_PICK=per-seed keeps each teacher
-# seed's better file (teacher-seedN.pt) and spreads the students over them: students N..N+2 learn from teachers
-# N..N+2, student N+3 from the best of them (default `best`: every student learns from the best).
+# `make train TEACHER=curricula/teacher-fast.yaml TEACHER_FILES='best_validation latest' TEACHER_PICK=ensemble
+# STUDENT_PICK='--episodes 100 --finalists 2 --confirm-episodes 200'`. TEACHER_PICK=ensemble keeps each teacher
+# seed's better file (teacher-seedN.pt) and every student learns from all three: each frame's label is the median of
+# their actions (distill's co_teachers); default `best`: every student learns from the best teacher file.
 SEED ?= 0
 RUNS := $(if $(filter 0,$(SEED)),runs,runs/seed$(SEED))
 TEACHER ?= curricula/teacher-wall.yaml
@@ -40,6 +40,12 @@ TEACHER_SEEDS := $(shell seq $(SEED) $$(($(SEED) + 2)))
 SEEDS := $(shell seq $(SEED) $$(($(SEED) + 3)))
 ROUNDS := 0 1
 STOP_M := 0.4
+ifeq ($(TEACHER_PICK),ensemble)
+STUDENT_TEACHER = --teacher $(RUNS)/teacher-seed$(SEED).pt \
+	--set 'co_teachers=[$(RUNS)/teacher-seed$(word 2,$(TEACHER_SEEDS)).pt, $(RUNS)/teacher-seed$(word 3,$(TEACHER_SEEDS)).pt]'
+else
+STUDENT_TEACHER = --teacher $(RUNS)/teacher.pt
+endif
 HORIZON_S := 2.0
 train: $(STAMP)
 	for s in $(TEACHER_SEEDS); do \
@@ -47,23 +53,20 @@ train: $(STAMP)
 		if test -d $(RUNS)/teacher-seed$$s; then $(BIN)/depthnav resume $(RUNS)/teacher-seed$$s || exit 1; \
 		else $(BIN)/depthnav train $(TEACHER) $(TEACHER_SET) --seed $$s --run-dir $(RUNS)/teacher-seed$$s || exit 1; fi; \
 	done
-ifeq ($(TEACHER_PICK),per-seed)
+ifeq ($(TEACHER_PICK),ensemble)
 	for s in $(TEACHER_SEEDS); do \
 		test -f $(RUNS)/teacher-seed$$s.pt || $(BIN)/depthnav pick $(foreach f,$(TEACHER_FILES),$(RUNS)/teacher-seed$$s/checkpoints/$(f).pt) \
 			--out $(RUNS)/teacher-seed$$s.pt --episodes 200 --seed 60 --sim fast --workers 2 --json $(RUNS)/pick-teacher-seed$$s.json || exit 1; \
 	done
-	test -f $(RUNS)/teacher.pt || $(BIN)/depthnav pick $(foreach s,$(TEACHER_SEEDS),$(RUNS)/teacher-seed$(s).pt) \
-		--out $(RUNS)/teacher.pt --episodes 200 --seed 60 --sim fast --workers 2 --json $(RUNS)/pick-teacher.json
 else
 	test -f $(RUNS)/teacher.pt || $(BIN)/depthnav pick $(foreach s,$(TEACHER_SEEDS),$(foreach f,$(TEACHER_FILES),$(RUNS)/teacher-seed$(s)/checkpoints/$(f).pt)) \
 		--out $(RUNS)/teacher.pt --episodes 200 --seed 60 --sim fast --workers 2 --json $(RUNS)/pick-teacher.json
 endif
 	for s in $(SEEDS); do \
 		if test -f $(RUNS)/student-seed$$s/summary.json; then continue; fi; \
-		t=$(RUNS)/teacher-seed$$s.pt; test -f $$t || t=$(RUNS)/teacher.pt; \
 		if test -f $(RUNS)/student-seed$$s/config.yaml; then $(BIN)/depthnav resume $(RUNS)/student-seed$$s || exit 1; \
 		else $(BIN)/depthnav distill curricula/student-early.yaml --seed $$s --run-dir $(RUNS)/student-seed$$s \
-			--teacher $$t || exit 1; fi; \
+			$(STUDENT_TEACHER) || exit 1; fi; \
 	done
 	test -f $(RUNS)/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),$(foreach r,$(ROUNDS),$(RUNS)/student-seed$(s)/rounds/round$(r).pt)) \
 		--out $(RUNS)/student.pt $(STUDENT_PICK) --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick.json
