@@ -6,6 +6,9 @@
 # checkpoints/teacher-pointgoal.pt (make train-goal passes its own with --teacher). The student's own collection
 # steps go through its safety stop and arc check (collect_behind_stop), so the rounds label the states it meets
 # deployed: goal-validation 200 behind the stop, round 2 75.5% against 69.0% collecting without it (seed 0).
+# No past-motion dropout: the shipped student's fit never hid its command planes (a bug then zeroed two map-sector
+# planes instead, fixed at 504240c), and hiding them (student-early.yaml's 0.5) gave 56.5/63.5/59.0% for rounds 0-2
+# against the shipped run's 63.0/73.0/75.5% (goal-validation 200, seed 0). This fit is not yet measured.
 extends: student-early.yaml
 teacher: checkpoints/teacher-pointgoal.pt
 rounds: 3
@@ -18,3 +21,4 @@ task:
   max_episode_steps: 1000
 safety: {stop_m: 0.4, horizon_s: 2.0}
 collect_behind_stop: true
+action_dropout: 0.0
