@@ -40,13 +40,13 @@ TEACHER_SEEDS := $(shell seq $(SEED) $$(($(SEED) + 2)))
 SEEDS := $(shell seq $(SEED) $$(($(SEED) + 3)))
 ROUNDS := 0 1
 STOP_M := 0.4
+HORIZON_S := 2.0
 ifeq ($(TEACHER_PICK),ensemble)
 STUDENT_TEACHER = --teacher $(RUNS)/teacher-seed$(SEED).pt \
 	--set 'co_teachers=[$(RUNS)/teacher-seed$(word 2,$(TEACHER_SEEDS)).pt, $(RUNS)/teacher-seed$(word 3,$(TEACHER_SEEDS)).pt]'
 else
 STUDENT_TEACHER = --teacher $(RUNS)/teacher.pt
 endif
-HORIZON_S := 2.0
 train: $(STAMP)
 	for s in $(TEACHER_SEEDS); do \
 		if grep -qs '"finished": true' $(RUNS)/teacher-seed$$s/summary.json; then continue; fi; \

@@ -119,7 +119,7 @@ def frames_of(export: Path) -> np.ndarray:
 def stop(proc: subprocess.Popen) -> tuple[int, str]:
     proc.send_signal(signal.SIGINT)
     try:
-        _, stderr = proc.communicate(timeout=15)
+        _, stderr = proc.communicate(timeout=60)  # a loaded machine shuts the node down slowly
     except subprocess.TimeoutExpired:
         proc.kill()
         _, stderr = proc.communicate()

@@ -280,7 +280,8 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_files: list[dict] | No
             "round": rnd, "rows": rows, "best": best, "optimizer": optimizer.state_dict(),
             "torch_rng": torch.get_rng_state(), "teacher_sha256": teacher_sha}})
         report(row)
-    summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher, "teacher_sha256": teacher_sha}
+    summary = {"rounds": rows, "best_val_success": best, "teacher": config.teacher, "co_teachers": list(config.co_teachers),
+               "teacher_sha256": teacher_sha}
     write_json(run_dir / "summary.json", summary)
     import shutil
 
