@@ -99,19 +99,24 @@ class _ExpertTeacher:
 def _teacher(config: DistillConfig, payloads: list[dict] | None):
     if payloads is None:
         return _ExpertTeacher(config.task, config.expert_behind_m)
-    return _PolicyTeacher(payloads, [config.teacher, *config.co_teachers])
+    return _PolicyTeacher(payloads, _teacher_paths(config))
+
+
+def _teacher_paths(config: DistillConfig) -> list[str]:
+    """The policy teacher's file, then its co_teachers'."""
+    return [config.teacher, *config.co_teachers]
 
 
 def _load_teacher(config: DistillConfig) -> list[dict] | None:
     """The teachers' checkpoint payloads, the teacher's first (None for the map expert)."""
-    return None if config.teacher == EXPERT else [ckpt.load(Path(f)) for f in (config.teacher, *config.co_teachers)]
+    return None if config.teacher == EXPERT else [ckpt.load(Path(f)) for f in _teacher_paths(config)]
 
 
 def _teacher_sha(config: DistillConfig) -> str | None:
     """What resume checks the teachers against: the teacher file's sha256 (joined with the co_teachers')."""
     if config.teacher == EXPERT:
         return None
-    return "+".join(ckpt.sha256(Path(f)) for f in (config.teacher, *config.co_teachers))
+    return "+".join(ckpt.sha256(Path(f)) for f in _teacher_paths(config))
 
 
 # -- collection (worker processes) ----------------------------------------------------------------------
