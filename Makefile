@@ -23,7 +23,7 @@ test: $(STAMP)
 # The navigating policy (docs/model.md, docs/results.md): three ranges teachers, the best on 200 validation episodes;
 # four two-round DAgger students of it; the best of their eight round files on the same episodes behind the safety
 # stop and arc check is runs/student.pt. Run it again after an interruption: every part resumes.
-# `make train SEED=N` draws another set into runs/seedN/: teachers N..N+2, students N..N+3 (the recipe's spread)
+# `make train SEED=N` draws another set into runs/seedN/: teachers N..N+2, students N..N+STUDENTS-1 (the recipe's spread)
 # The recipe's parts can be varied from the command line (issue 39's candidates are such diffs), e.g.
 # `make train TEACHER=curricula/teacher-fast.yaml TEACHER_FILES='best_validation latest' TEACHER_PICK=ensemble
 # STUDENT_PICK='--episodes 100 --finalists 2 --confirm-episodes 200'`. TEACHER_PICK=ensemble keeps each teacher
@@ -37,7 +37,8 @@ TEACHER_FILES ?= best_validation
 STUDENT_PICK ?= --episodes 200
 TEACHER_PICK ?= best
 TEACHER_SEEDS := $(shell seq $(SEED) $$(($(SEED) + 2)))
-SEEDS := $(shell seq $(SEED) $$(($(SEED) + 3)))
+STUDENTS ?= 4
+SEEDS := $(shell seq $(SEED) $$(($(SEED) + $(STUDENTS) - 1)))
 ROUNDS := 0 1
 STOP_M := 0.4
 HORIZON_S := 2.0
