@@ -86,25 +86,6 @@ def test_the_arc_check_keeps_the_footprint_off_what_it_saw_even_after_it_left_th
     assert stop.fired == 0
 
 
-def test_the_zone_keeps_what_is_near_beside_the_camera_out_of_a_turn_in_place():
-    # a brick 0.2 m ahead of the camera, right of the middle sectors: a turn in place onto it would bring it within the
-    # depth rule's 0.2 m of the camera (a collision), though the footprint would never touch it
-    brick = frame(with_brick(floor_scene(), 0.2, slice(48, 64)))
-    right = np.array([0.0, -W_MAX], np.float32)
-    footprint = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0)))
-    assert footprint.command(brick, right) is right
-    zone = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0, zone_m=0.2)))
-    assert zone.command(brick, right).tolist() == [0.0, W_MAX]  # turned away from it
-    # the stop's own turn: a box ahead fires it; the policy turns right, toward the brick seen a frame before
-    ahead = frame(with_brick(floor_scene(), 0.3))
-    for stop, expected in ((footprint, -W_MAX), (zone, W_MAX)):
-        stop.reset()
-        stop.command(brick, np.array([0.0, W_MAX], np.float32))
-        assert stop.command(ahead, np.array([0.1, -0.3], np.float32)).tolist() == [0.0, expected]
-    with pytest.raises(Exception, match="needs the arc check"):
-        SafetyConfig(stop_m=0.4, zone_m=0.2)  # the zone is the arc check's: refused without it
-
-
 def test_the_arc_checks_cut_to_points_near_the_path_counts_what_testing_every_point_counts():
     stop = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0)))
     hx, hy = stop.half
@@ -156,15 +137,15 @@ def test_in_the_env_it_turns_a_straight_driver_away_from_what_it_would_hit():
         env.close()
 
 
-@pytest.mark.parametrize("horizon_s, zone_m", [(0.0, 0.0), (2.0, 0.0), (2.0, 0.2)])
-def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_does(tmp_path, horizon_s, zone_m):
+@pytest.mark.parametrize("horizon_s", [0.0, 2.0])
+def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_does(tmp_path, horizon_s):
     torch.manual_seed(0)
-    config = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=horizon_s, zone_m=zone_m))
+    config = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=horizon_s))
     policy = ActorCritic(config.network, (1, 27, 64), config.task.v_max, W_MAX)
     path = tmp_path / "policy.pt"
     ckpt.save(path, ckpt.policy_payload(policy, config))
     contract = export(path, tmp_path / "export", frames=4, int8=False)
-    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s, "zone_m": zone_m,
+    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s,
                                   "footprint_m": [0.138, 0.178]}
     nav = Navigator.from_export(tmp_path / "export")
     controller = LearnedController(policy, safety=safety_stop(config))
@@ -181,8 +162,7 @@ def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_doe
         obs = nav.last_observation[0]
         expected = controller.act(obs, None)
         assert np.abs(got - expected).max() <= 1e-5
-        if not zone_m:  # the zone's arc check still holds the box when it has left the view
-            assert (got[0] == 0.0 and abs(got[1]) == W_MAX) == stops
+        assert (got[0] == 0.0 and abs(got[1]) == W_MAX) == stops
         assert np.allclose(obs[0], pipeline(raw / 1000.0)[0], atol=1e-5)
     old = {k: v for k, v in contract.items() if k != "safety"}  # a contract written before the stop: none
     assert Navigator(old, tmp_path / "export").safety is None

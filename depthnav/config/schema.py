@@ -296,18 +296,12 @@ class SafetyConfig:
     stop_m: float = 0.0
     pixels: int = 3
     horizon_s: float = 0.0
-    # the arc check also keeps this much ahead of the camera off the remembered obstacles (0: the footprint only), and
-    # the stop's turn goes the other way when this zone would sweep onto them and the other way not. Why: every
-    # collision of the students is the paper's depth rule (an obstacle within 0.2 m of the camera), none a contact
-    zone_m: float = 0.0
 
     def __post_init__(self) -> None:
         check(0 <= self.stop_m <= 2.0, "stop_m", f"must be in [0, 2] m (0: off), got {self.stop_m}")
         check(self.pixels >= 1, "pixels", f"must be >= 1, got {self.pixels}")
         check(0 <= self.horizon_s <= 5.0, "horizon_s", f"must be in [0, 5] s (0: off), got {self.horizon_s}")
         check(self.horizon_s == 0 or self.stop_m > 0, "horizon_s", "needs the stop itself (stop_m > 0)")
-        check(0 <= self.zone_m <= 1.0, "zone_m", f"must be in [0, 1] m (0: the footprint only), got {self.zone_m}")
-        check(self.zone_m == 0 or self.horizon_s > 0, "zone_m", "needs the arc check (horizon_s > 0)")
 
 
 @dataclass(frozen=True)

@@ -84,7 +84,7 @@ def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, cont
     floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
     ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
     return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("horizon_s", 0.0), ground,
-                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz, safety.get("zone_m", 0.0))
+                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
 
 
 class SafetyStop:
@@ -92,13 +92,10 @@ class SafetyStop:
 
     def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float,
                  horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
-                 mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1,
-                 zone_m: float = 0.0):
+                 mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
         self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
-        self.front = max(self.half[0], mount_forward_m + zone_m)  # the checked box's front edge ahead of the centre
-        self.zone = zone_m > 0
         self.dt = dt
         self.points = np.zeros((2, 0))  # the arc check's ground points of recent frames, oldest first
         self.counts: list[int] = []  # how many of them each frame gave
@@ -129,11 +126,6 @@ class SafetyStop:
                 else:
                     free = np.where(obstacle, depth, OPEN_FAR_M)
                     self.turn = 1.0 if free[:, : width // 2].mean() > free[:, width // 2 :].mean() else -1.0
-                if self.zone and self.points.shape[1] >= self.pixels:
-                    x, y = self.points
-                    if (self._arc_hits(x, y, 0.0, self.turn * self.w_max) >= self.pixels
-                            and self._arc_hits(x, y, 0.0, -self.turn * self.w_max) < self.pixels):
-                        self.turn = -self.turn
             self.fired += 1
             command = np.array([0.0, self.turn * self.w_max], np.float32)
         self.last = (float(command[0]), float(command[1]))
@@ -172,11 +164,11 @@ class SafetyStop:
             px, py = v * t, np.zeros_like(t)
         else:
             px, py = v / w * np.sin(yaw), v / w * (1 - np.cos(yaw))
-        x, y = _near_path(x, y, px, py, v, w, math.hypot(self.front, self.half[1]))
+        x, y = _near_path(x, y, px, py, v, w, math.hypot(*self.half))
         c, s = np.cos(yaw), np.sin(yaw)
         lx = c * (x - px) + s * (y - py)
         ly = -s * (x - px) + c * (y - py)
-        inside = (lx > -self.half[0]) & (lx < self.front) & (np.abs(ly) < self.half[1])
+        inside = (np.abs(lx) < self.half[0]) & (np.abs(ly) < self.half[1])
         return int(np.count_nonzero(inside.any(axis=0)))
 
 
