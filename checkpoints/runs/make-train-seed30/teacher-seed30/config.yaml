@@ -179,4 +179,3 @@ safety:
   stop_m: 0.0
   pixels: 3
   horizon_s: 0.0
-  unstick_s: 0.0
