@@ -9,7 +9,7 @@
 # No past-motion dropout: the shipped student's fit never hid its command planes (a bug then zeroed two map-sector
 # planes instead, fixed at 504240c), and hiding them (student-early.yaml's 0.5) gave 56.5/63.5/59.0% for rounds 0-2
 # against the shipped run's 63.0/73.0/75.5% (goal-validation 200, seed 0). This fit: rounds 0 and 1 69.5% and
-# 72.5% (the shipped run's 63.0% and 73.0%); round 2 not yet measured.
+# 72.5% and round 2 72.5% (the shipped run's 63.0%, 73.0% and 75.5%).
 extends: student-early.yaml
 teacher: checkpoints/teacher-pointgoal.pt
 rounds: 3
