@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import threading
 import time
 from collections import deque
 from dataclasses import dataclass
@@ -220,6 +222,11 @@ def run(export: Path, params: DriveParams, ros_args: list[str], use_sim_time: bo
             while rclpy.ok():
                 rclpy.spin_once(drive.node, timeout_sec=0.1)
         finally:
+            # rclpy's cleanup after an interrupt inside spin_once has hung here (tests: no exit within 60 s of SIGINT):
+            # Ctrl-C must always end the node, so a daemon timer leaves with 130 if the zero command and cleanup stall
+            watchdog = threading.Timer(10.0, os._exit, (130,))
+            watchdog.daemon = True
+            watchdog.start()
             drive.stop()
             drive.node.destroy_node()
     finally:
