@@ -248,8 +248,11 @@ def test_record_a_topic_and_replay_the_bag_through_the_export(drive, exported, t
     out, errs = recorder.communicate(timeout=60)
     assert recorder.returncode == 0 and "recorded 6 frames" in out, errs
     recorded, _ = read_frames(tmp_path / "bag")
-    first = next(i for i in range(len(frames)) if np.array_equal(frames[i], recorded[0]))
-    np.testing.assert_array_equal(recorded, [frames[(first + k) % len(frames)] for k in range(6)])  # as published
+    # each frame as published, bit for bit, in publishing order (sensor-data QoS is best effort: a loaded machine
+    # may drop one between two recorded ones, so the recorded are not always consecutive)
+    index = [next((i for i in range(len(frames)) if np.array_equal(frames[i], r)), None) for r in recorded]
+    assert len(recorded) == 6 and None not in index, index
+    assert all(0 < (b - a) % len(frames) <= 2 for a, b in zip(index, index[1:])), index
     result = subprocess.run([sys.executable, "-m", "depthnav.cli", "eval", "--replay", str(tmp_path / "bag"), "--export",
                              str(exported), "--json", str(tmp_path / "replay.json")], capture_output=True, text=True,
                             timeout=120)

@@ -11,12 +11,14 @@ import torch
 
 from depthnav.config.schema import PreprocessConfig, RunConfig, SafetyConfig, StageConfig
 from depthnav.envs.env import frame_floor_depth, pipeline_params
+from depthnav.config.strictyaml import Invalid
 from depthnav.envs.spec import EnvSpec
 from depthnav.evaluation.evaluate import LearnedController, run_episode, safety_stop
 from depthnav.rl import checkpoint as ckpt
 from depthnav.rl.export import export
 from depthnav.rl.policy import ActorCritic
 from depthnav.runtime.deploy import Navigator
+from depthnav.runtime.history import scaled_command
 from depthnav.runtime.preprocess import Pipeline, depth_to_gray, normalize
 from depthnav.runtime.safety import floor_depth
 
@@ -86,6 +88,34 @@ def test_the_arc_check_keeps_the_footprint_off_what_it_saw_even_after_it_left_th
     assert stop.fired == 0
 
 
+def test_the_last_resort_turns_away_from_what_is_near_anywhere_in_view_and_backs_out_of_a_squeeze():
+    cfg = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0, near_m=0.3))
+    right_brick = frame(with_brick(floor_scene(), 0.25, slice(52, 62)))  # front-right, outside the middle sectors
+    creep_right = np.array([0.02, -0.03], np.float32)
+    assert safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4))).command(right_brick, creep_right) is creep_right
+    stop = safety_stop(cfg)
+    assert stop.command(right_brick, creep_right).tolist() == [0.0, W_MAX]  # away from it, whatever the policy does
+    left_brick = frame(with_brick(floor_scene(), 0.25, slice(2, 12)))
+    assert stop.command(left_brick, creep_right).tolist() == [0.0, W_MAX]  # kept while something is that near
+    assert stop.command(frame(floor_scene()), creep_right) is creep_right  # clear: released
+    assert stop.command(left_brick, creep_right).tolist() == [0.0, -W_MAX]
+    stop.reset()
+    squeeze = frame(with_brick(with_brick(floor_scene(), 0.25, slice(2, 12)), 0.25, slice(52, 62)))
+    commands = [stop.command(squeeze, creep_right).tolist() for _ in range(12)]
+    assert commands[:10] == [pytest.approx([-0.1, 0.0])] * 10  # both sides near: reverse, for at most BACK_S
+    assert commands[10][0] == 0.0 and abs(commands[10][1]) == W_MAX
+    assert stop.cornered == 3 + 12  # since construction
+    no_memory = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, near_m=0.3)))
+    assert no_memory.command(squeeze, creep_right)[0] == 0.0  # without the arc check's memory, no reverse
+    with pytest.raises(Invalid, match="stop_m"):
+        SafetyConfig(stop_m=0.4, near_m=0.4)
+
+
+def test_a_reverse_reads_as_standing_still_in_the_policys_previous_command():
+    assert scaled_command(np.array([-0.1, 0.5]), 0.2, 1.0).tolist() == [0.0, 0.5]
+    assert scaled_command(np.array([0.1, -0.5]), 0.2, 1.0).tolist() == [0.5, -0.5]
+
+
 def test_the_arc_checks_cut_to_points_near_the_path_counts_what_testing_every_point_counts():
     stop = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0)))
     hx, hy = stop.half
@@ -137,15 +167,17 @@ def test_in_the_env_it_turns_a_straight_driver_away_from_what_it_would_hit():
         env.close()
 
 
-@pytest.mark.parametrize("horizon_s", [0.0, 2.0])
-def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_does(tmp_path, horizon_s):
+@pytest.mark.parametrize("horizon_s, near_m", [(0.0, 0.0), (2.0, 0.0), (2.0, 0.35)])
+def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_does(tmp_path, horizon_s, near_m):
     torch.manual_seed(0)
-    config = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=horizon_s))
+    config = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=horizon_s, near_m=near_m))
     policy = ActorCritic(config.network, (1, 27, 64), config.task.v_max, W_MAX)
+    with torch.no_grad():
+        policy.actor_head.bias[0] = -2.0  # a creeping policy (v ~ 0.004 m/s): the last resort acts on it
     path = tmp_path / "policy.pt"
     ckpt.save(path, ckpt.policy_payload(policy, config))
     contract = export(path, tmp_path / "export", frames=4, int8=False)
-    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s,
+    assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s, "near_m": near_m,
                                   "footprint_m": [0.138, 0.178]}
     nav = Navigator.from_export(tmp_path / "export")
     controller = LearnedController(policy, safety=safety_stop(config))
@@ -157,12 +189,15 @@ def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_doe
     boxed = empty.copy()
     boxed[180:270, 260:380] = 300
     pipeline = Pipeline(replace(params, noise=False))
+    reversed_ = 0
     for raw, stops in ((empty, False), (boxed, True), (boxed, True), (empty, False)):
         got = np.array(nav.act(raw))
         obs = nav.last_observation[0]
         expected = controller.act(obs, None)
         assert np.abs(got - expected).max() <= 1e-5
-        assert (got[0] == 0.0 and abs(got[1]) == W_MAX) == stops
+        reversed_ += got[0] < 0
+        assert (got[0] <= 0.0 and (abs(got[1]) == W_MAX or got[0] < 0)) == stops
         assert np.allclose(obs[0], pipeline(raw / 1000.0)[0], atol=1e-5)
+    assert reversed_ == (2 if near_m else 0)  # the box 0.3 m ahead fills both halves within near_m: it backs off
     old = {k: v for k, v in contract.items() if k != "safety"}  # a contract written before the stop: none
     assert Navigator(old, tmp_path / "export").safety is None

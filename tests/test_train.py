@@ -107,10 +107,10 @@ def test_sigkill_then_resume_is_bit_identical(reference_run, tmp_path, kill_afte
 
 def test_ctrl_c_keeps_a_checkpoint_and_exits_130(tiny_curriculum, tmp_path):
     run_dir = tmp_path / "run"
-    # a shell's background job inherits SIGINT ignored (so may CI); a terminal's Ctrl-C is what we mimic
+    # started as a shell starts a background job, SIGINT ignored (Python keeps that): the command takes SIGINT back
     proc = subprocess.Popen([sys.executable, "-m", "depthnav.cli", "train", str(tiny_curriculum), "--run-dir", str(run_dir)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     deadline = time.time() + 240
     while update_rows(run_dir) < 2 and time.time() < deadline:
         time.sleep(0.02)

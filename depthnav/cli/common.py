@@ -37,6 +37,9 @@ def cli_errors(fn: Callable) -> Callable:
     def wrapper(*args, **kwargs):
         if threading.current_thread() is threading.main_thread():
             signal.signal(signal.SIGTERM, _on_sigterm)
+            # a shell starts a background job with SIGINT ignored and Python keeps it so: a node started that way
+            # (nohup, a launcher's child) ignored the SIGINT that ros2 launch and the tests stop it with
+            signal.signal(signal.SIGINT, signal.default_int_handler)
             # past a file-size limit a write fails with EFBIG (a WriteFailed naming the file) instead of killing us
             signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
         try:

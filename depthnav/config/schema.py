@@ -296,12 +296,16 @@ class SafetyConfig:
     stop_m: float = 0.0
     pixels: int = 3
     horizon_s: float = 0.0
+    # the last resort: obstacle pixels anywhere in view nearer than near_m turn the robot away from them (0: off)
+    near_m: float = 0.0
 
     def __post_init__(self) -> None:
         check(0 <= self.stop_m <= 2.0, "stop_m", f"must be in [0, 2] m (0: off), got {self.stop_m}")
         check(self.pixels >= 1, "pixels", f"must be >= 1, got {self.pixels}")
         check(0 <= self.horizon_s <= 5.0, "horizon_s", f"must be in [0, 5] s (0: off), got {self.horizon_s}")
         check(self.horizon_s == 0 or self.stop_m > 0, "horizon_s", "needs the stop itself (stop_m > 0)")
+        check(self.near_m == 0 or 0 < self.near_m < self.stop_m, "near_m",
+              f"must be in (0, stop_m) m (0: off), got {self.near_m}")
 
 
 @dataclass(frozen=True)

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..errors import FrameError, RunDirError
 from .images import depth_mm
+from .session import ros_session
 
 IMAGE_TYPE = "sensor_msgs/msg/Image"
 
@@ -65,38 +66,35 @@ def record(out: Path, topic: str, frames: int, timeout_s: float, ros_args: list[
     stops early after `timeout_s` without a message, or on Ctrl-C, keeping what came. Returns the count."""
     import rclpy
     from rclpy.qos import qos_profile_sensor_data
-    from rclpy.signals import SignalHandlerOptions
     from rosbags.rosbag2 import StoragePlugin, Writer
     from rosbags.typesys import Stores, get_typestore
     from sensor_msgs.msg import Image
 
     if Path(out).exists():
         raise RunDirError(f"{out}: exists; a recording goes into a new folder")
-    rclpy.init(args=["depthnav", *ros_args], signal_handler_options=SignalHandlerOptions.NO)
-    writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP if mcap else StoragePlugin.SQLITE3)
-    writer.open()
-    try:
-        conn = writer.add_connection(topic, IMAGE_TYPE, typestore=get_typestore(Stores.ROS2_JAZZY))
-        node = rclpy.create_node("depthnav_record")
-        count, last = 0, time.monotonic()
-
-        def on_image(raw: bytes) -> None:
-            nonlocal count, last
-            if count < frames:
-                writer.write(conn, time.time_ns(), raw)
-                count, last = count + 1, time.monotonic()
-                if progress:
-                    progress(count)
-
-        node.create_subscription(Image, topic, on_image, qos_profile_sensor_data, raw=True)
+    with ros_session(ros_args):
+        writer = Writer(out, version=9, storage_plugin=StoragePlugin.MCAP if mcap else StoragePlugin.SQLITE3)
+        writer.open()
         try:
-            while count < frames and time.monotonic() - last < timeout_s:
-                rclpy.spin_once(node, timeout_sec=0.1)
-        except KeyboardInterrupt:
-            pass
-        node.destroy_node()
-        return count
-    finally:
-        writer.close()
-        if rclpy.ok():
-            rclpy.shutdown()
+            conn = writer.add_connection(topic, IMAGE_TYPE, typestore=get_typestore(Stores.ROS2_JAZZY))
+            node = rclpy.create_node("depthnav_record")
+            count, last = 0, time.monotonic()
+
+            def on_image(raw: bytes) -> None:
+                nonlocal count, last
+                if count < frames:
+                    writer.write(conn, time.time_ns(), raw)
+                    count, last = count + 1, time.monotonic()
+                    if progress:
+                        progress(count)
+
+            node.create_subscription(Image, topic, on_image, qos_profile_sensor_data, raw=True)
+            try:
+                while count < frames and time.monotonic() - last < timeout_s:
+                    rclpy.spin_once(node, timeout_sec=0.1)
+            except KeyboardInterrupt:
+                pass
+            node.destroy_node()
+            return count
+        finally:
+            writer.close()

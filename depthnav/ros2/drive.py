@@ -16,8 +16,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import threading
 import time
 from collections import deque
 from dataclasses import dataclass
@@ -29,6 +27,7 @@ from ..errors import FrameError
 from ..runtime.deploy import Navigator
 from ..runtime.history import goal_in_robot_frame
 from .images import declared, depth_mm, stamp_key, yaw_of
+from .session import ros_session
 
 PENDING_S = 0.05  # a pointgoal frame waits this long (wall) for the odometry of its own time before using the newest
 
@@ -212,23 +211,13 @@ class DriveNode:
 def run(export: Path, params: DriveParams, ros_args: list[str], use_sim_time: bool) -> None:
     """Spin the node until Ctrl-C or SIGTERM (a KeyboardInterrupt here), then command zero and leave."""
     import rclpy
-    from rclpy.signals import SignalHandlerOptions
 
-    rclpy.init(args=["depthnav", *ros_args], signal_handler_options=SignalHandlerOptions.NO)
-    try:
+    with ros_session(ros_args):
         drive = DriveNode(export, params, use_sim_time=use_sim_time)
         drive.node.get_logger().info(f"driving with {export} from {drive.params.image_topic} to {drive.params.cmd_topic}")
         try:
             while rclpy.ok():
                 rclpy.spin_once(drive.node, timeout_sec=0.1)
         finally:
-            # rclpy's cleanup after an interrupt inside spin_once has hung here (tests: no exit within 60 s of SIGINT):
-            # Ctrl-C must always end the node, so a daemon timer leaves with 130 if the zero command and cleanup stall
-            watchdog = threading.Timer(10.0, os._exit, (130,))
-            watchdog.daemon = True
-            watchdog.start()
             drive.stop()
             drive.node.destroy_node()
-    finally:
-        if rclpy.ok():
-            rclpy.shutdown()

@@ -27,6 +27,7 @@ from ..envs.episodes import EpisodeResult, run_episode
 from ..envs.spec import EnvSpec
 from ..errors import Stalled
 from .images import camera_info_msg, declared, image_msg, set_yaw, stamp_key
+from .session import ros_session
 
 RESEND_S = 0.5
 
@@ -196,27 +197,22 @@ def run(spec: EnvSpec, seeds: list[int], params: SimParams, lockstep: bool, ros_
         on_episode: Callable[[EpisodeResult], None] | None = None) -> tuple[list[EpisodeResult], list[float]]:
     """Drive eval's episodes of `seeds` through ROS 2 (each result to on_episode as it ends); the results and, in
     lockstep, every step's round trip (ms from the frame out to its command back)."""
-    import rclpy
-    from rclpy.signals import SignalHandlerOptions
-
     from ..envs.episodes import results_json
     from ..sim.camera import contract_camera
 
-    rclpy.init(args=["depthnav", *ros_args], signal_handler_options=SignalHandlerOptions.NO)
-    env = spec.make()
-    try:
-        bridge = Bridge(params, lockstep, spec.task.control_hz, contract_camera(spec.camera))
-        if lockstep:
-            bridge.wait_for_driver()
-        results = []
-        for seed in seeds:
-            result = run_episode(env, bridge, seed)
-            bridge.episode.publish(bridge.msgs["String"](data=json.dumps(results_json([result])[0])))
-            results.append(result)
-            if on_episode:
-                on_episode(result)
-        return results, bridge.round_trip_ms
-    finally:
-        env.close()
-        if rclpy.ok():
-            rclpy.shutdown()
+    with ros_session(ros_args):
+        env = spec.make()
+        try:
+            bridge = Bridge(params, lockstep, spec.task.control_hz, contract_camera(spec.camera))
+            if lockstep:
+                bridge.wait_for_driver()
+            results = []
+            for seed in seeds:
+                result = run_episode(env, bridge, seed)
+                bridge.episode.publish(bridge.msgs["String"](data=json.dumps(results_json([result])[0])))
+                results.append(result)
+                if on_episode:
+                    on_episode(result)
+            return results, bridge.round_trip_ms
+        finally:
+            env.close()

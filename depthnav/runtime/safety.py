@@ -15,6 +15,14 @@ students' brick collisions were side hits, the brick 0.3-0.45 m away at 35-65 de
 arcing into it, the middle sectors never seeing it, and the brick's near part below the cropped view by then
 (results/probe_stop.py). A rule on the outer sectors alone (straighten any turn toward near pixels there) traded
 its brick collisions for others: it blocks turns away from a person with a wall on the other side.
+The last resort (`near_m` > 0) comes before both: while the policy creeps (under CREEP_M_S) and at least `pixels`
+obstacle pixels anywhere in the frame read nearer than near_m, the command becomes a turn in place away from the half of the image that has more of them,
+or, with them in both halves and the arc check's memory on, reversing at BACK_M_S (up to BACK_S, while the
+footprint's way back is clear of remembered points). Why: every student collision on validation and test is the
+depth rule (planar depth under 0.2 m in view), none a contact; in a replay of them the robot crept (0.02 m/s,
+turning under a tenth of w_max) toward an obstacle 40-50 deg off its heading, where the middle sectors do not look,
+until its planar depth fell under 0.2 m. A turn away takes it out of view. On any command it fired on passes at
+speed too, 1-4 steps an episode, and their turns sent the roamer elsewhere: timeouts 9.0 -> 17.0% of validation 200.
 
 Numpy only: the eval controller (evaluation/evaluate.py) and the torch-free robot runtime (deploy.Navigator)
 run this same code, the Navigator from the parameters the export contract stores.
@@ -35,6 +43,9 @@ TURNING = 0.1  # the policy "turns" when |w| exceeds this share of w_max
 MARGIN_M = 0.03  # the arc check's clearance around the robot's footprint
 STEPS_PER_S = 10  # the arc check's poses per second of its horizon
 REACH_M = 1.0  # the arc check remembers obstacle pixels this near
+BACK_M_S = 0.1  # the last resort's reverse speed
+BACK_S = 1.0  # the longest the last resort reverses in one go (0.1 m at BACK_M_S)
+CREEP_M_S = 0.05  # the last resort acts on policy commands slower than this
 
 
 def row_tangents(params: PipelineParams, camera_rows: int, vfov_deg: float) -> np.ndarray:
@@ -84,7 +95,7 @@ def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, cont
     floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
     ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
     return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("horizon_s", 0.0), ground,
-                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz)
+                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz, safety.get("near_m", 0.0))
 
 
 class SafetyStop:
@@ -92,9 +103,13 @@ class SafetyStop:
 
     def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float,
                  horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
-                 mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1):
+                 mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1,
+                 near_m: float = 0.0):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
         self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
+        self.near_m = near_m  # the last resort (0: off)
+        self.backing = 0  # steps of the last resort's current reverse
+        self.away = 0.0  # the last resort's latched turn (+1 left, -1 right), 0 while nothing is that near
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
         self.dt = dt
         self.points = np.zeros((2, 0))  # the arc check's ground points of recent frames, oldest first
@@ -103,9 +118,11 @@ class SafetyStop:
         self.turn = 0.0  # the latched turn direction (+1 left, -1 right), 0 while the way is clear
         self.fired = 0  # overridden commands since construction (a diagnostic)
         self.guarded = 0  # commands the arc check changed (a diagnostic)
+        self.cornered = 0  # commands the last resort overrode (a diagnostic)
 
     def reset(self) -> None:
         self.turn, self.points, self.counts, self.last = 0.0, np.zeros((2, 0)), [], (0.0, 0.0)
+        self.backing, self.away = 0, 0.0
 
     def command(self, frame: np.ndarray, action: np.ndarray) -> np.ndarray:
         """The command to execute for the policy's `action` (v, w) on `frame` (the newest preprocessed frame)."""
@@ -116,7 +133,11 @@ class SafetyStop:
         width = depth.shape[1]
         side = width // SECTORS * 2
         ahead = obstacle[:, side : width - side] & (depth[:, side : width - side] < self.stop_m)
-        if np.count_nonzero(ahead) < self.pixels:
+        near = obstacle & (depth < self.near_m)
+        if action[0] < CREEP_M_S and np.count_nonzero(near) >= self.pixels:
+            command = self._away(near)
+        elif np.count_nonzero(ahead) < self.pixels:
+            self.backing, self.away = 0, 0.0
             self.turn = 0.0
             command = self._check_arc(action) if self.horizon_s > 0 else action
         else:
@@ -130,6 +151,23 @@ class SafetyStop:
             command = np.array([0.0, self.turn * self.w_max], np.float32)
         self.last = (float(command[0]), float(command[1]))
         return command
+
+    def _away(self, near: np.ndarray) -> np.ndarray:
+        """The last resort's command for the mask of obstacle pixels nearer than near_m: reverse while both halves of
+        the image have them (for up to BACK_S, while the way back is clear), else a turn in place away from them,
+        kept until none is that near (an obstacle straddling the middle flips the halves' counts as the robot turns)."""
+        self.cornered += 1
+        half = near.shape[1] // 2
+        left, right = np.count_nonzero(near[:, :half]), np.count_nonzero(near[:, half:])
+        if min(left, right) >= self.pixels and self.horizon_s > 0 and self.backing < round(BACK_S / self.dt):
+            x, y = self.points
+            if self._arc_hits(x, y, -BACK_M_S, 0.0, 3 * self.dt) < self.pixels:
+                self.backing += 1
+                return np.array([-BACK_M_S, 0.0], np.float32)
+        if self.away == 0.0:
+            self.away = -1.0 if left > right else 1.0
+        self.turn = self.away  # the stop keeps turning this way while the way ahead is blocked
+        return np.array([0.0, self.turn * self.w_max], np.float32)
 
     def _remember(self, obstacle: np.ndarray, depth: np.ndarray) -> None:
         """Keep this frame's near obstacle pixels as ground points (robot frame) beside those of the frames of the
@@ -156,9 +194,10 @@ class SafetyStop:
             return np.array([action[0], 0.0], np.float32)
         return np.array([0.0, (1.0 if self.points[1].mean() < 0 else -1.0) * self.w_max], np.float32)
 
-    def _arc_hits(self, x: np.ndarray, y: np.ndarray, v: float, w: float) -> int:
-        """How many ground points the footprint meets on the unicycle arc of (v, w) over the horizon."""
-        t = np.arange(1, int(round(self.horizon_s * STEPS_PER_S)) + 1)[:, None] / STEPS_PER_S
+    def _arc_hits(self, x: np.ndarray, y: np.ndarray, v: float, w: float, seconds: float | None = None) -> int:
+        """How many ground points the footprint meets on the unicycle arc of (v, w) over `seconds` (the horizon)."""
+        seconds = self.horizon_s if seconds is None else seconds
+        t = np.arange(1, max(1, int(round(seconds * STEPS_PER_S))) + 1)[:, None] / STEPS_PER_S
         yaw = w * t
         if abs(w) < 1e-9:
             px, py = v * t, np.zeros_like(t)
