@@ -29,6 +29,7 @@ test: $(STAMP)
 # STUDENT_PICK='--episodes 100 --finalists 2 --confirm-episodes 200'`. TEACHER_PICK=ensemble keeps each teacher
 # seed's better file (teacher-seedN.pt) and every student learns from all three: each frame's label is the median of
 # their actions (distill's co_teachers); default `best`: every student learns from the best teacher file.
+# NEAR_M=0.25 picks the student behind the stop's last resort too (safety.near_m, the shipped student's; default 0: off).
 SEED ?= 0
 RUNS := $(if $(filter 0,$(SEED)),runs,runs/seed$(SEED))
 TEACHER ?= curricula/teacher-wall.yaml
@@ -42,6 +43,9 @@ SEEDS := $(shell seq $(SEED) $$(($(SEED) + $(STUDENTS) - 1)))
 ROUNDS := 0 1
 STOP_M := 0.4
 HORIZON_S := 2.0
+NEAR_M ?= 0
+STOP := --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S)
+SAFETY := $(STOP) --set safety.near_m=$(NEAR_M)
 ifeq ($(TEACHER_PICK),ensemble)
 STUDENT_TEACHER = --teacher $(RUNS)/teacher-seed$(SEED).pt \
 	--set 'co_teachers=[$(RUNS)/teacher-seed$(word 2,$(TEACHER_SEEDS)).pt, $(RUNS)/teacher-seed$(word 3,$(TEACHER_SEEDS)).pt]'
@@ -70,7 +74,7 @@ endif
 			$(STUDENT_TEACHER) || exit 1; fi; \
 	done
 	test -f $(RUNS)/student.pt || $(BIN)/depthnav pick $(foreach s,$(SEEDS),$(foreach r,$(ROUNDS),$(RUNS)/student-seed$(s)/rounds/round$(r).pt)) \
-		--out $(RUNS)/student.pt $(STUDENT_PICK) --seed 60 --sim fast --workers 2 --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick.json
+		--out $(RUNS)/student.pt $(STUDENT_PICK) --seed 60 --sim fast --workers 2 $(SAFETY) --json $(RUNS)/pick.json
 
 # The pointgoal policy (docs/model.md#pointgoal): the goal-map teacher (curricula/teacher-pointgoal.yaml, its last
 # checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the best of the student's
@@ -89,7 +93,7 @@ train-goal: $(STAMP)
 			--teacher $(RUNS)/teacher-pointgoal.pt || exit 1; fi; \
 	fi
 	test -f $(RUNS)/pointgoal.pt || $(BIN)/depthnav pick $(foreach r,0 1 2,$(RUNS)/student-pointgoal-seed$(SEED)/rounds/round$(r).pt) \
-		--out $(RUNS)/pointgoal.pt $(GOAL_PICK) --set safety.stop_m=$(STOP_M) --set safety.horizon_s=$(HORIZON_S) --json $(RUNS)/pick-pointgoal.json
+		--out $(RUNS)/pointgoal.pt $(GOAL_PICK) $(STOP) --json $(RUNS)/pick-pointgoal.json
 
 train-paper: $(STAMP)
 	$(BIN)/depthnav train curricula/paper.yaml

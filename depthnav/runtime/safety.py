@@ -16,13 +16,14 @@ arcing into it, the middle sectors never seeing it, and the brick's near part be
 (results/probe_stop.py). A rule on the outer sectors alone (straighten any turn toward near pixels there) traded
 its brick collisions for others: it blocks turns away from a person with a wall on the other side.
 The last resort (`near_m` > 0) comes before both: while the policy creeps (under CREEP_M_S) and at least `pixels`
-obstacle pixels anywhere in the frame read nearer than near_m, the command becomes a turn in place away from the half of the image that has more of them,
-or, with them in both halves and the arc check's memory on, reversing at BACK_M_S (up to BACK_S, while the
-footprint's way back is clear of remembered points). Why: every student collision on validation and test is the
-depth rule (planar depth under 0.2 m in view), none a contact; in a replay of them the robot crept (0.02 m/s,
-turning under a tenth of w_max) toward an obstacle 40-50 deg off its heading, where the middle sectors do not look,
-until its planar depth fell under 0.2 m. A turn away takes it out of view. On any command it fired on passes at
-speed too, 1-4 steps an episode, and their turns sent the roamer elsewhere: timeouts 9.0 -> 17.0% of validation 200.
+obstacle pixels anywhere in the frame read nearer than near_m, the command becomes a turn in place away from the
+image half with more of them, or, with them in both halves and the arc check's memory on, reversing at BACK_M_S (up
+to BACK_S, while the footprint's way back is clear of remembered points). Why: every student collision on validation
+and test is the depth rule (planar depth under 0.2 m in view), none a contact; in a replay of them the robot crept
+(0.02 m/s, turning under a tenth of w_max) toward an obstacle 40-50 deg off its heading, where the middle sectors do
+not look, until its planar depth fell under 0.2 m; a turn away takes it out of view. Acting on commands at any speed
+it fired on fast passes too, 1-4 steps an episode, and the turns sent the roamer elsewhere (timeouts 8.5 -> 17.0% of
+validation 200).
 
 Numpy only: the eval controller (evaluation/evaluate.py) and the torch-free robot runtime (deploy.Navigator)
 run this same code, the Navigator from the parameters the export contract stores.
