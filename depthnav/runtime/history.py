@@ -64,7 +64,7 @@ class History:
 
 def scaled_command(command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
     """A command (v, w) as (v / v_max, w / w_max), in [0, 1] x [-1, 1]: the student's planes and the teacher's
-    last_action both read it so. A reverse (the safety stop's back-off) reads as standing still: no policy saw one."""
+    last_action both read it so. A reverse (the safety stop's last resort) reads as standing still: no policy saw one."""
     scaled = np.asarray(command, np.float32) / np.array([v_max, w_max], np.float32)
     return np.clip(scaled, np.array([0.0, -1.0], np.float32), np.array([1.0, 1.0], np.float32))
 
