@@ -16,7 +16,6 @@ from depthnav.rl.checkpoint import load_policy
 runner = CliRunner()
 
 
-@pytest.mark.slow  # times every part for real (~35-70 s); the step-part timing test below stays default
 def test_bench_quick_writes_every_key(tmp_path, tiny_curriculum):
     path = tmp_path / "bench.json"
     # the training figures on a tiny schedule: the paper's (4096 steps, 10 epochs of two CNNs) on both backends

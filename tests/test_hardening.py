@@ -153,7 +153,6 @@ def test_the_wheel_packages_every_checkpoint_a_curriculum_names():
     assert all((repo / "checkpoints" / n).is_file() for n in names if "*" not in n)
 
 
-@pytest.mark.slow  # builds and installs the wheel into a fresh venv (~20-35 s); the package-data check above is default
 def test_an_installed_wheel_finds_its_worlds_curricula_and_checkpoints(tmp_path):
     import shutil
 

@@ -322,7 +322,6 @@ def test_a_pointgoal_export_drives_evals_episodes_from_goal_pose_and_odom(tmp_pa
     assert all(e[1] != "timeout" or e[2] == 250 for e in over_ros) and sum(e[2] for e in over_ros) > 20
 
 
-@pytest.mark.slow  # wall-time pacing: seconds of real time by design; lockstep is the default suite's DDS test
 def test_without_lockstep_the_world_steps_at_the_control_rate_of_wall_time(exported, tmp_path):
     """10 Hz of wall clock with the newest command, as on a robot: a 3 s episode takes about 3 s and ends on time;
     with camera.render=native the frames are the D455's 640x360."""
@@ -351,7 +350,6 @@ def test_without_lockstep_the_world_steps_at_the_control_rate_of_wall_time(expor
     assert took > 3.0
 
 
-@pytest.mark.slow  # a drive node of its own (~30 s of start and stop); --ros-args parsing is in the default suite
 def test_topics_are_ros_parameters_too(exported):
     """`--ros-args -p` overrides an option's default, as for any ROS node."""
     domain = next(DOMAINS)

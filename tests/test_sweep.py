@@ -63,8 +63,6 @@ def test_bad_sweep_files_are_one_line_and_exit_2(tmp_path):
     assert not (tmp_path / "o").exists()
 
 
-# slow (~1 min alone: Ray started twice, four trials); the distill sweep below keeps a real Ray in the default suite
-@pytest.mark.slow
 def test_local_sweep_runs_every_trial_then_reruns_nothing(tmp_path):
     path = write_sweep(tmp_path)
     proc = sweep_cli(str(path), "--out", str(tmp_path / "out"), cwd=tmp_path)
