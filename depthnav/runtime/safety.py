@@ -134,12 +134,12 @@ class SafetyStop:
         width = depth.shape[1]
         side = width // SECTORS * 2
         ahead = obstacle[:, side : width - side] & (depth[:, side : width - side] < self.stop_m)
-        near = obstacle & (depth < self.near_m)
-        if action[0] < CREEP_M_S and np.count_nonzero(near) >= self.pixels:
+        # the last resort's mask only where it can act: off (the shipped default) it costs nothing a step
+        near = obstacle & (depth < self.near_m) if self.near_m > 0 and action[0] < CREEP_M_S else None
+        if near is not None and np.count_nonzero(near) >= self.pixels:
             command = self._away(near)
         elif np.count_nonzero(ahead) < self.pixels:
-            self.backing, self.away = 0, 0.0
-            self.turn = 0.0
+            self.backing, self.away, self.turn = 0, 0.0, 0.0
             command = self._check_arc(action) if self.horizon_s > 0 else action
         else:
             if self.turn == 0.0:
