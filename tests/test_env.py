@@ -13,7 +13,7 @@ from gymnasium.utils.env_checker import check_env
 import depthnav  # noqa: F401  (registers the ids)
 from depthnav.envs.env import DepthNavEnv
 
-from conftest import write_world
+from conftest import ROOM, write_world
 
 
 @pytest.mark.parametrize("env_id", ["depthnav/Maze-v0", "depthnav/Corridor-v0", "depthnav/Unseen-v0"])
@@ -115,6 +115,23 @@ def test_collision_terminates_with_penalty_and_class(tmp_path):
     assert reward == -100 and info["reward_terms"]["collision"] == -100
     assert info["collision"] == "depth" and info["hit_class"] == "cabinet"
     assert info["pose"][0] < 2.0 - 0.225  # stopped before the cabinet's face
+
+
+@pytest.mark.parametrize("sim", ["pybullet", "fast"])
+def test_a_collision_names_the_surface_it_hit_on_both_backends(tmp_path, sim):
+    """A dark cabinet and a dark wall (a grid's D cells): the surface the D455's depth fails on is reported."""
+    dark_east = "\n".join(row[:-1] + "D" if "." in row else row for row in ROOM.strip().splitlines())
+    cases = {"cabinet": write_world(tmp_path / "cabinet.yaml", obstacles="[{kind: cabinet, at: [2.0, 1.0], surface: dark}]"),
+             "wall": write_world(tmp_path / "wall.yaml", dark_east)}
+    for hit_class, world in cases.items():
+        env = DepthNavEnv(str(world), sim=sim)
+        env.reset(seed=0, options={"pose": (0.9, 1.0, 0.0)})
+        for _ in range(200):
+            _, _, term, _, info = env.step(np.array([0.22, 0.0], np.float32))
+            if term:
+                break
+        env.close()
+        assert term and (info["hit_class"], info["hit_surface"]) == (hit_class, "dark")
 
 
 def test_physics_contact_catches_what_the_camera_cannot_see(tmp_path):

@@ -72,6 +72,7 @@ def test_success_collision_and_timeout_on_purpose(corridor):
     report = ev.summarize([success, crash, idle], {"policy": "mixed"})
     assert report["success_rate"] == report["collision_rate"] == report["timeout_rate"] == pytest.approx(1 / 3)
     assert report["collisions_by_class"]["wall"] == 1
+    assert report["collisions_by_surface"] == {"normal": 1, "dark": 0, "reflective": 0}
 
 
 def test_every_policy_meets_identical_spawns():
@@ -162,6 +163,7 @@ def test_eval_cli_writes_json_plot_and_video(tmp_path):
                 "mean_nav_time_s", "mean_path_length_m", "mean_abs_angular_velocity", "spin_rate", "policy", "checkpoint"):
         assert key in report
     assert set(report["collisions_by_class"]) == {"person", "cabinet", "box", "brick", "wall"}
+    assert set(report["collisions_by_surface"]) == {"normal", "dark", "reflective"}
     assert paths["png"].read_bytes()[:4] == b"\x89PNG" and paths["gif"].read_bytes()[:3] == b"GIF"
 
 

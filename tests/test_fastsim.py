@@ -83,7 +83,7 @@ def test_both_backends_drive_the_same_episode():
             poses.append(info["pose"])
             if terminated or truncated:
                 break
-        ends[sim] = (len(poses), info["collision"], info["hit_class"], np.array(poses))
+        ends[sim] = (len(poses), info["collision"], (info["hit_class"], info["hit_surface"]), np.array(poses))
         env.close()
     (n_a, c_a, k_a, p_a), (n_b, c_b, k_b, p_b) = ends["pybullet"], ends["fast"]
     assert (n_a, c_a, k_a) == (n_b, c_b, k_b) and c_a is not None  # this drive does end in a collision

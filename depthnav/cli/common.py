@@ -94,6 +94,7 @@ def print_report(report: dict) -> None:
             ("collision rate", f"{report['collision_rate']:.1%}"),
             ("collision-free survival", f"{report['survival_rate']:.1%}"),
             ("collisions by class", ", ".join(f"{k} {v}" for k, v in report["collisions_by_class"].items())),
+            ("collisions by surface", ", ".join(f"{k} {v}" for k, v in report["collisions_by_surface"].items())),
             ("timeout rate", f"{report['timeout_rate']:.1%}"),
             *([("SPL (mean shortest path)", f"{report['spl']:.3f} ({report['mean_geodesic_m']:.1f} m)")]
               if report.get("spl") is not None else []),

@@ -42,7 +42,7 @@ from ..runtime.history import History, scaled_command, with_action_planes, with_
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..runtime.safety import floor_depth
 from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size
-from ..sim.fastsim import FastCamera, FastRobot, nearest_class
+from ..sim.fastsim import FastCamera, FastRobot, nearest_hit
 from ..sim.quiet_pybullet import p
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot
@@ -266,11 +266,12 @@ class DepthNavEnv(gym.Env):
         self.distance += math.hypot(self.robot.pose.x - before.x, self.robot.pose.y - before.y)
         single, too_near = self._observe()
         obs = self._stack(single, fresh=False)
-        collision, hit_class = None, None
+        collision, struck = None, None  # struck: the class and surface of what the robot hit
         if too_near:
-            collision, hit_class = "depth", self._nearest_class()
+            collision, struck = "depth", self._nearest()
         elif hit:
-            collision, hit_class = "contact", self.world.body_class.get(hit[0], WALL)
+            collision, struck = "contact", (self.world.body_class.get(hit[0], WALL),
+                                            self.world.body_surface.get(hit[0], "normal"))
         terms = {"motion": 0.0 if collision else self.task.motion_reward * v / (abs(w) + 0.1),
                  "collision": self.task.collision_penalty if collision else 0.0}
         terminated = collision is not None
@@ -292,7 +293,7 @@ class DepthNavEnv(gym.Env):
             terms["wall_follow"] = self.task.wall_follow_reward * v / self.task.v_max * max(0.0, 1.0 - off)
         if self.task.step_penalty > 0:
             terms["time"] = -self.task.step_penalty
-        return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, hit_class, terms)
+        return obs, float(sum(terms.values())), terminated, truncated, self._info(collision, struck, terms)
 
     # -- internals ------------------------------------------------------------------------------------
     def privileged_bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -441,22 +442,24 @@ class DepthNavEnv(gym.Env):
         """Metres from the robot's circumscribed circle to the nearest wall or obstacle on the map."""
         return self._map_value(self._clearance) - RADIUS_M
 
-    def _nearest_class(self) -> str:
+    def _nearest(self) -> tuple[str, str]:
+        """The class and surface of the body nearest to the robot (within 0.5 m; a wall if none)."""
         if self.sim == "fast":
-            return nearest_class(self.world, self.robot.pose)
-        best, best_class = math.inf, WALL
+            return nearest_hit(self.world, self.robot.pose)
+        best, nearest = math.inf, (WALL, "normal")
         for body, cls in self.world.body_class.items():
             for pt in p.getClosestPoints(self.robot.body, body, 0.5, physicsClientId=self.client):
                 if pt[8] < best:
-                    best, best_class = pt[8], cls
-        return best_class
+                    best, nearest = pt[8], (cls, self.world.body_surface[body])
+        return nearest
 
-    def _info(self, collision: str | None, hit_class: str | None, terms: dict[str, float]) -> dict[str, Any]:
+    def _info(self, collision: str | None, struck: tuple[str, str] | None, terms: dict[str, float]) -> dict[str, Any]:
         pose = self.robot.pose
         return {"pose": (pose.x, pose.y, pose.yaw), "distance_m": self.distance, "steps": self.steps,
                 "goal_reached": self.world.in_goal(pose.x, pose.y), "collision": collision, "goal": self.goal,
                 "geodesic_m": self.geodesic_m,
-                "hit_class": hit_class, "reward_terms": terms, "command": tuple(float(a) for a in self.last_action)}
+                "hit_class": struck and struck[0], "hit_surface": struck and struck[1], "reward_terms": terms,
+                "command": tuple(float(a) for a in self.last_action)}
 
     # -- exact resume ---------------------------------------------------------------------------------
     def get_state(self) -> dict[str, Any]:

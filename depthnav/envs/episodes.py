@@ -89,6 +89,7 @@ class EpisodeResult:
     last_command: tuple[float, float] | None = None  # (v, w) of the last step: a collision driving or turning in place
     remaining_m: float | None = None  # pointgoal: shortest path left from where the episode ended
     longest_standstill_s: float = 0.0  # the longest the executed command held the robot still (no drive, no turn)
+    hit_surface: str | None = None  # a collision's: normal, dark or reflective (the D455's depth fails on the latter)
 
 
 def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Callable | None = None) -> EpisodeResult:
@@ -98,7 +99,7 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
     trajectory = [spawn[:2]]
     abs_w, spin_steps, outcome, steps = 0.0, 0, "timeout", 0
     standing = longest_standing = 0  # steps in a row (and the most of them) with the robot held still
-    hit_class = collision = None
+    hit_class = hit_surface = collision = None
     v_max, w_max = env.task.v_max, env.task.w_max
     while True:
         action = np.clip(controller.act(obs, env), env.action_space.low, env.action_space.high)
@@ -113,7 +114,7 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
         if on_step:
             on_step(env, obs, info)
         if info["collision"] is not None:  # not `terminated`: a goal_reward task also terminates at the goal
-            outcome, hit_class, collision = "collision", info["hit_class"], info["collision"]
+            outcome, hit_class, hit_surface, collision = "collision", info["hit_class"], info["hit_surface"], info["collision"]
             break
         if info["goal_reached"]:
             outcome = "success"
@@ -131,7 +132,7 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
     return EpisodeResult(seed, outcome, steps, steps * env.dt, info["distance_m"], abs_w / steps,
                          spin_steps / steps > SPIN_FRACTION, hit_class, collision, tuple(spawn), trajectory, family,
                          env.world.spec.name, goal, geodesic, spl, tuple(float(a) for a in action), remaining,
-                         longest_standing * env.dt)
+                         longest_standing * env.dt, hit_surface)
 
 
 def eval_spec(config: RunConfig | None, world: str, time_limit_s: float, sim: str = "pybullet") -> EnvSpec:

@@ -17,7 +17,7 @@ from ..envs.episodes import (Controller, EpisodeResult, LearnedController, contr
                              evaluate, results_json, run_episode, safety_stop)
 from ..envs.spec import EnvSpec
 from ..errors import CheckpointError
-from ..sim.worlds import OBSTACLE_CLASSES, WALL
+from ..sim.worlds import GRID_CHARS, OBSTACLE_CLASSES, WALL
 
 CHECKPOINTS = data_dir("checkpoints")
 STUDENT_CHECKPOINT = CHECKPOINTS / "student.pt"  # the navigating policy (teacher -> DAgger student)
@@ -61,9 +61,11 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
     wins = outcomes.count("success")
     successful = [r for r in results if r.outcome == "success"]
     by_class = {c: 0 for c in (*OBSTACLE_CLASSES, WALL)}
+    by_surface = {s: 0 for s in GRID_CHARS.values()}  # normal, dark, reflective
     for r in results:
         if r.outcome == "collision":
             by_class[r.hit_class or WALL] += 1
+            by_surface[r.hit_surface or "normal"] += 1
     lo, hi = wilson_interval(wins, n)
     return {
         **meta,
@@ -74,6 +76,7 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         # no collision before the goal or the time limit: what a roaming policy is trained for
         "survival_rate": 1 - outcomes.count("collision") / n,
         "collisions_by_class": by_class,
+        "collisions_by_surface": by_surface,
         "timeout_rate": outcomes.count("timeout") / n,
         "mean_nav_time_s": float(np.mean([r.nav_time_s for r in successful])) if successful else None,
         "mean_path_length_m": float(np.mean([r.path_length_m for r in results])),

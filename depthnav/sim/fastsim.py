@@ -321,9 +321,9 @@ def _rects_overlap(ax, ay, ayaw, ahx, ahy, bx, by, byaw, bhx, bhy):
     return True
 
 
-def nearest_class(world: World, pose: Pose, within_m: float = 0.5) -> str:
-    """The class of the wall or obstacle nearest to the robot's centre (which one a collision report names)."""
-    best, best_class = within_m, WALL
+def nearest_hit(world: World, pose: Pose, within_m: float = 0.5) -> tuple[str, str]:
+    """The class and surface of the wall or obstacle nearest to the robot's centre (what a collision report names)."""
+    best, nearest = within_m, (WALL, "normal")
     for ob, (x, y, yaw) in zip(world.spec.obstacles, world.poses):
         w, d, _ = ob.size
         px, py = pose.x - x, pose.y - y
@@ -334,13 +334,16 @@ def nearest_class(world: World, pose: Pose, within_m: float = 0.5) -> str:
             lx, ly = abs(c * px + s * py) - w / 2, abs(-s * px + c * py) - d / 2
             dist = math.hypot(max(lx, 0.0), max(ly, 0.0)) + min(max(lx, ly), 0.0)
         if dist < best:
-            best, best_class = dist, ob.kind
+            best, nearest = dist, (ob.kind, ob.surface)
     r = int(math.ceil(best / MAP_RES_M)) + 1  # wall cells of the 5 cm map nearer than the best obstacle
     ri, ci = int(pose.y / MAP_RES_M), int(pose.x / MAP_RES_M)
     r0, c0 = max(ri - r, 0), max(ci - r, 0)
     ys, xs = np.nonzero(world.static_map[r0 : ri + r + 1, c0 : ci + r + 1])
     if ys.size:
-        d = np.hypot((xs + c0 + 0.5) * MAP_RES_M - pose.x, (ys + r0 + 0.5) * MAP_RES_M - pose.y) - MAP_RES_M / 2
-        if d.min() < best:
-            best_class = WALL
-    return best_class
+        wx, wy = (xs + c0 + 0.5) * MAP_RES_M, (ys + r0 + 0.5) * MAP_RES_M
+        d = np.hypot(wx - pose.x, wy - pose.y) - MAP_RES_M / 2
+        k = int(np.argmin(d))
+        if d[k] < best:  # the wall cell's surface: its grid character (rows run north first, the map south first)
+            cell = world.rows[len(world.rows) - 1 - int(wy[k] // world.spec.cell_m)][int(wx[k] // world.spec.cell_m)]
+            nearest = (WALL, GRID_CHARS.get(cell, "normal"))
+    return nearest
