@@ -270,8 +270,7 @@ class DepthNavEnv(gym.Env):
         if too_near:
             collision, struck = "depth", self._nearest()
         elif hit:
-            collision, struck = "contact", (self.world.body_class.get(hit[0], WALL),
-                                            self.world.body_surface.get(hit[0], "normal"))
+            collision, struck = "contact", self.world.struck(hit[0])
         terms = {"motion": 0.0 if collision else self.task.motion_reward * v / (abs(w) + 0.1),
                  "collision": self.task.collision_penalty if collision else 0.0}
         terminated = collision is not None
@@ -447,10 +446,10 @@ class DepthNavEnv(gym.Env):
         if self.sim == "fast":
             return nearest_hit(self.world, self.robot.pose)
         best, nearest = math.inf, (WALL, "normal")
-        for body, cls in self.world.body_class.items():
+        for body in self.world.body_class:
             for pt in p.getClosestPoints(self.robot.body, body, 0.5, physicsClientId=self.client):
                 if pt[8] < best:
-                    best, nearest = pt[8], (cls, self.world.body_surface[body])
+                    best, nearest = pt[8], self.world.struck(body)
         return nearest
 
     def _info(self, collision: str | None, struck: tuple[str, str] | None, terms: dict[str, float]) -> dict[str, Any]:

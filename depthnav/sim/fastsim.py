@@ -343,7 +343,7 @@ def nearest_hit(world: World, pose: Pose, within_m: float = 0.5) -> tuple[str, s
         wx, wy = (xs + c0 + 0.5) * MAP_RES_M, (ys + r0 + 0.5) * MAP_RES_M
         d = np.hypot(wx - pose.x, wy - pose.y) - MAP_RES_M / 2
         k = int(np.argmin(d))
-        if d[k] < best:  # the wall cell's surface: its grid character (rows run north first, the map south first)
-            cell = world.rows[len(world.rows) - 1 - int(wy[k] // world.spec.cell_m)][int(wx[k] // world.spec.cell_m)]
-            nearest = (WALL, GRID_CHARS.get(cell, "normal"))
+        if d[k] < best:  # the wall cell's surface: its grid character
+            r, c = world.spec.cell_at(wx[k], wy[k])
+            nearest = (WALL, GRID_CHARS.get(world.rows[r][c], "normal"))
     return nearest

@@ -89,13 +89,17 @@ class WorldSpec:
             check(0 <= ob.at[0] <= width and 0 <= ob.at[1] <= height, f"obstacles[{i}].at",
                   f"must lie inside the {width} x {height} m grid, got {list(ob.at)}")
         for i, (x, y) in enumerate(self.goals):
-            r, c = len(rows) - 1 - int(y // self.cell_m), int(x // self.cell_m)
+            r, c = self.cell_at(x, y)
             check(0 <= r < len(rows) and 0 <= c < len(rows[0]) and rows[r][c] in FREE_CHARS, f"goals[{i}]",
                   f"must lie on free floor inside the {width} x {height} m grid, got {[x, y]}")
 
     @property
     def rows(self) -> list[str]:
         return [r for r in self.grid.strip("\n").splitlines() if r.strip()]
+
+    def cell_at(self, x: float, y: float) -> tuple[int, int]:
+        """The grid cell (row, column) holding the point (x, y) m: row 0 is the north edge, y runs north."""
+        return len(self.rows) - 1 - int(y // self.cell_m), int(x // self.cell_m)
 
     @property
     def size_m(self) -> tuple[float, float]:
@@ -232,6 +236,10 @@ class World:
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=self.client)
         vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=colour, physicsClientId=self.client)
         return p.createMultiBody(0, col, vis, basePosition=pos, physicsClientId=self.client)
+
+    def struck(self, body: int) -> tuple[str, str]:
+        """What a collision with `body` reports: its class and surface (a wall's for an id the world did not make)."""
+        return self.body_class.get(body, WALL), self.body_surface.get(body, "normal")
 
     def cell_y(self, row: int) -> float:
         """Centre y of grid row `row` (row 0 is the north edge)."""
