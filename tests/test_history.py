@@ -135,3 +135,48 @@ def test_export_runtime_feeds_back_its_own_last_command(tmp_path):
         nav.act(np.zeros_like(frames[0]))  # all holes: no command, the robot stops
     nav.act(frames[1])
     assert not nav.last_observation[0, 1:].any()
+
+
+def test_a_students_heading_memory_planes_follow_the_command_planes_in_the_env_and_the_runtime(tmp_path):
+    """observation.heading_memory_s on a depth student: one plane per window after the command's two, the turn of
+    the executed commands over that window; the Navigator sums the commands it returned, as the env the executed."""
+    from depthnav.config.distill import DistillConfig
+
+    obs_cfg = ObservationConfig(action_planes=True, heading_memory_s=(1.0, 5.0))
+    env = DepthNavEnv("maze", observation=obs_cfg)
+    obs, _ = env.reset(seed=2)
+    assert obs.shape == (5, 27, 64) and env.observation_space.contains(obs) and not obs[3:].any()
+    for _ in range(20):  # 2 s turning on the spot at 0.5 rad/s
+        obs, *_ = env.step(np.array([0.0, 0.5], np.float32))
+    assert np.allclose(obs[3], 0.5 / np.pi) and np.allclose(obs[4], 1.0 / np.pi) and env.observation_space.contains(obs)
+    state = env.get_state()
+    ahead = env.step(np.array([0.1, -0.4], np.float32))[0]
+    env.set_state(state)
+    assert np.array_equal(env.step(np.array([0.1, -0.4], np.float32))[0], ahead)
+    env.close()
+    # a heading teacher's student takes its memory (distill's shared observation keys)
+    stored = DistillConfig(teacher="x.pt", action_planes=True).student_run_config(
+        ObservationConfig(kind="ranges", heading_memory_s=(3.0, 10.0))).observation
+    assert stored.kind == "depth" and stored.heading_memory_s == (3.0, 10.0)
+
+    torch.manual_seed(0)
+    config = RunConfig(stages=(StageConfig(name="a", world="maze", max_steps=1),), observation=obs_cfg)
+    policy = ActorCritic(config.network, (5, 27, 64), 0.22, 0.5)
+    with torch.no_grad():
+        policy.actor_head.weight.mul_(100)
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(policy, config))
+    contract = export(tmp_path / "p.pt", tmp_path / "out", frames=12, int8=False)
+    assert contract["heading_memory_s"] == [1.0, 5.0] and contract["parity"]["passed"]
+    frames = np.load(tmp_path / "out" / "frames.npz")["frames"]
+    nav = Navigator.from_export(tmp_path / "out")
+    turns: list[float] = []
+    for f in frames:
+        command = nav.act(f)
+        window = [sum(turns[-n:]) * 0.1 / np.pi if turns else 0.0 for n in (10, 50)]
+        assert np.allclose(nav.last_observation[0, 3], window[0], atol=1e-6)
+        assert np.allclose(nav.last_observation[0, 4], window[1], atol=1e-6)
+        turns.append(command[1])
+    assert any(turns[:10]) and sum(turns[-10:]) != sum(turns)  # the two windows held different turns
+    nav.reset()
+    nav.act(frames[0])
+    assert not nav.last_observation[0, 1:].any()  # a new run starts with no turn behind it

@@ -104,7 +104,7 @@ def test_unknown_range_encoding_is_one_line(tmp_path):
 
 
 def test_heading_memory_is_the_turn_of_the_last_seconds_and_survives_a_state_roundtrip():
-    """observation.heading_memory_s: the sum of the executed w dt over each window, over pi (a teacher input)."""
+    """observation.heading_memory_s: the sum of the executed w dt over each window, over pi (a teacher's values)."""
     from depthnav.config.schema import ObservationConfig
     from depthnav.envs.env import DepthNavEnv
 
@@ -123,5 +123,3 @@ def test_heading_memory_is_the_turn_of_the_last_seconds_and_survives_a_state_rou
     assert again[-2:] == pytest.approx([0.45 / np.pi, 1.0 / np.pi], abs=1e-6)  # one still step pushed in
     assert np.all(env.reset(seed=1)[0][-2:] == 0)
     env.close()
-    with pytest.raises(Exception, match=r"a teacher \(ranges\) input"):
-        ObservationConfig(kind="depth", heading_memory_s=(2.0,))

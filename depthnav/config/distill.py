@@ -94,7 +94,7 @@ class DistillConfig:
 
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
-        context (history frames and stride: it imitates from the same span of time) and a pointgoal teacher's goal
+        context (history frames and stride: it imitates from the same span of time), its heading memory and a pointgoal teacher's goal
         encoding and memory (trail, goal map: the student computes its own, as the collection env gave them), the
         paper's network."""
         stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
@@ -106,7 +106,7 @@ class DistillConfig:
                          safety=self.safety)
 
 
-STUDENT_SHARES = ("history", "history_stride", "goal_range_m", "trail_sectors", "trail_radius_m", "trail_spacing_m",
+STUDENT_SHARES = ("history", "history_stride", "heading_memory_s", "goal_range_m", "trail_sectors", "trail_radius_m", "trail_spacing_m",
                   "goal_map_lookahead_m", "goal_map_reach_m", "goal_map_replan_steps", "goal_map_sectors")
 
 

@@ -231,8 +231,9 @@ class ObservationConfig:
     # ranges: `distance` = range / max_range_m; `inverse_depth` = the depth rule's distance over each ray's
     # optical-axis depth (capped at 1): the rule's threshold is 1 on every ray and most of the scale is near
     range_encoding: Literal["distance", "inverse_depth"] = "distance"
-    # ranges: for each T, the heading change over the last T seconds from the policy's own executed turn rates
-    # (sum of w dt, over pi, clipped to [-1, 1]): a memory of where it was going, in a hall with nothing near
+    # for each T, the heading change over the last T seconds from the policy's own executed turn rates (sum of w dt,
+    # over pi, clipped to [-1, 1]): a memory of where it was going, in a hall with nothing near; a teacher's values
+    # after last_action, a depth student's constant planes after the command planes (the runtime sums its own)
     heading_memory_s: tuple[float, ...] = ()
     # temporal context (history.py): the observations of steps t, t-S, ..., t-(K-1)S stacked, newest first
     history: int = 1  # K
@@ -282,8 +283,6 @@ class ObservationConfig:
         check(all(0 < t <= 60 for t in self.heading_memory_s), "heading_memory_s", "must be seconds in (0, 60]")
         check(not self.action_planes or self.kind == "depth", "action_planes",
               "is a depth input (the ranges teacher has last_action)")
-        check(not self.heading_memory_s or self.kind == "ranges", "heading_memory_s",
-              "is a teacher (ranges) input for now: the depth CNN and the export have no vector input")
 
 
 @dataclass(frozen=True)

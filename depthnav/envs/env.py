@@ -38,7 +38,7 @@ from ..config.schema import CameraConfig, GeneratorConfig, ObservationConfig, Pr
 from ..config.world_names import is_training, split_of
 from ..errors import ConfigError
 from ..runtime.goalmap import FrameMapper
-from ..runtime.history import History, scaled_command, with_action_planes, with_planes
+from ..runtime.history import History, TurnMemory, scaled_command, with_action_planes, with_planes
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..runtime.safety import floor_depth
 from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size
@@ -122,6 +122,7 @@ class DepthNavEnv(gym.Env):
             low, high = np.full(shape, low, np.float32), np.full(shape, high, np.float32)
             plane = np.ones((1, *shape[1:]), np.float32)
             extra = ([(0.0, 1.0), (-1.0, 1.0)] if obs_cfg.action_planes else []) + (  # v / v_max, w / w_max
+                [(-1.0, 1.0)] * len(obs_cfg.heading_memory_s)) + (  # heading change per window
                 list(zip(*goal_bounds(obs_cfg))) if self.pointgoal else [])  # goal, trail, map sectors
             if extra:
                 low = np.concatenate([low] + [lo * plane for lo, _ in extra])
@@ -143,8 +144,7 @@ class DepthNavEnv(gym.Env):
         self.steps = 0
         self.distance = 0.0
         self.last_action = np.zeros(2, np.float32)
-        # executed turn rates of the last max(heading_memory_s) seconds, oldest first (observation.heading_memory_s)
-        self.turn_history = np.zeros(round(max(self.observation.heading_memory_s, default=0) * self.task.control_hz))
+        self.turns = TurnMemory(self.observation.heading_memory_s, self.task.control_hz)  # observation.heading_memory_s
         self.pending = np.zeros(2, np.float32)  # the command still to take effect (action_latency_steps: 1)
         self.last_depth: np.ndarray | None = None
         self.last_clean: np.ndarray | None = None
@@ -229,7 +229,7 @@ class DepthNavEnv(gym.Env):
                 self.goal_map.reset(self.odometry.pose.x, self.odometry.pose.y)
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
-        self.turn_history[:] = 0.0
+        self.turns.reset()
         self.pending = np.zeros(2, np.float32)
         self._reward_maps()
         if self.task.progress_reward > 0:
@@ -253,9 +253,7 @@ class DepthNavEnv(gym.Env):
         if self.task.action_latency_steps:
             (v, w), self.pending = self.pending.tolist(), np.array([v, w], np.float32)
         self.last_action = np.array([v, w], np.float32)
-        if len(self.turn_history):
-            self.turn_history = np.roll(self.turn_history, -1)
-            self.turn_history[-1] = w
+        self.turns.push(w)
         before = self.robot.pose
         hit = self.robot.drive(v, w, self.dt)
         if self.odometry is not None:
@@ -327,10 +325,8 @@ class DepthNavEnv(gym.Env):
             obs = ranges / self.observation.max_range_m
         if self.observation.last_action:
             obs = np.concatenate([obs, scaled_command(self.last_action, self.task.v_max, self.task.w_max)])
-        if self.observation.heading_memory_s:
-            turned = [self.turn_history[len(self.turn_history) - round(t * self.task.control_hz):].sum() * self.dt / math.pi
-                      for t in self.observation.heading_memory_s]
-            obs = np.concatenate([obs, np.clip(turned, -1.0, 1.0)])
+        if len(self.turns):
+            obs = np.concatenate([obs, self.turns.features()])
         if self.pointgoal:
             obs = np.concatenate([obs, self.goal_features()])
         return obs.astype(np.float32)
@@ -388,11 +384,14 @@ class DepthNavEnv(gym.Env):
         return self._obs
 
     def _with_planes(self, stacked: np.ndarray) -> np.ndarray:
-        """A depth stack with the previous command's planes and (pointgoal) the goal's appended, as configured."""
+        """A depth stack with the previous command's planes, the heading memory's and (pointgoal) the goal's
+        appended, as configured."""
         if self.observation.kind != "depth":
             return stacked
         if self.observation.action_planes:
             stacked = with_action_planes(stacked, self.last_action, self.task.v_max, self.task.w_max)
+        if len(self.turns):
+            stacked = with_planes(stacked, self.turns.features())
         return with_planes(stacked, self.goal_features()) if self.pointgoal else stacked
 
     def remaining_m(self) -> float:
@@ -471,7 +470,7 @@ class DepthNavEnv(gym.Env):
                 "world": [self.world_index, self.world_episodes], "camera": self._camera_sample(),
                 "to_goal": getattr(self, "_to_goal", None), "history": self.history.get_state(),
                 "privileged_history": self.privileged_history.get_state(),
-                "turn_history": [float(w) for w in self.turn_history],
+                "turn_history": self.turns.get_state(),
                 "pointgoal": None if not self.pointgoal else {"goal": list(self.goal), "geodesic_m": self.geodesic_m,
                                                              "odometry": _stringify(self.odometry.get_state()),
                                                              "trail": self.trail.get_state() if self.trail else None,
@@ -501,8 +500,7 @@ class DepthNavEnv(gym.Env):
         self.steps, self.distance = state["steps"], state["distance"]
         self.last_action = np.array(state.get("last_action", [0.0, 0.0]), np.float32)
         self.pending = np.array(state.get("pending", [0.0, 0.0]), np.float32)
-        if len(self.turn_history):
-            self.turn_history = np.array(state["turn_history"], np.float64)
+        self.turns.set_state(state.get("turn_history", []))
         self._reward_maps()
         if self.task.progress_reward > 0:
             self._to_goal = state["to_goal"]

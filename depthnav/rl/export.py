@@ -154,6 +154,9 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "history": {"frames": config.observation.history, "stride": config.observation.history_stride},
         # then, if true, two constant planes: the previous command's v / v_max and w / w_max (history.py)
         "action_planes": config.observation.action_planes,
+        # then, if set, one constant plane per window T: the heading change over the last T seconds from the commands
+        # Navigator.act returned (sum of w dt over pi, clipped to [-1, 1]; history.TurnMemory)
+        "heading_memory_s": list(config.observation.heading_memory_s),
         # pointgoal: then three constant planes of the goal, which Navigator.act takes in the robot frame
         "goal": None if config.task.kind != "pointgoal" else {
             "frame": "robot: x forward, y left, metres (from the robot's odometry)",

@@ -11,7 +11,8 @@ then the ONNX actor returns (v, w) already inside the robot's limits.
 A policy trained with temporal context (contract "history") gets the same stack of recent frames the
 env built in training: the Navigator keeps them (depthnav.runtime.history), one frame per control step; call
 `reset()` when the robot starts a new run. A policy with the previous command as input (contract
-"action_planes") gets the command this Navigator returned last, as the env gave it the one it executed last.
+"action_planes") gets the command this Navigator returned last, as the env gave it the one it executed last; one
+with a heading memory ("heading_memory_s") the turn those commands made over the last seconds.
 A contract with a safety stop ("safety", runtime/safety.py) has it override the model's command while an
 obstacle ahead reads nearer than its stop distance, as in evaluation; that command is then the one returned.
 """
@@ -28,7 +29,7 @@ import onnxruntime as ort
 
 from ..errors import FrameError, RunDirError, not_a_file
 from .goalmap import FrameMapper, GoalMap
-from .history import History, goal_features, goal_in_robot_frame, with_action_planes, with_planes
+from .history import History, TurnMemory, goal_features, goal_in_robot_frame, with_action_planes, with_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
 from .safety import SafetyStop
 from .safety import build as build_safety
@@ -87,6 +88,7 @@ class Navigator:
         self.low = np.array([0.0, -limits["w_max"]], np.float32)
         self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
         self.action_planes = bool(contract.get("action_planes", False))  # contracts before it: frames only
+        self.turns = TurnMemory(tuple(contract.get("heading_memory_s", ())), contract["control_hz"])
         self.goal_range_m = (contract.get("goal") or {}).get("range_m")  # pointgoal: the goal's planes follow
         trail = contract.get("trail")  # pointgoal memory: the breadcrumbs' planes follow the goal's
         self.trail = Trail(trail["sectors"], trail["radius_m"], trail["spacing_m"]) if trail else None
@@ -107,6 +109,7 @@ class Navigator:
         """Forget the recent frames and the last command (a new run starts)."""
         self.history.ring.clear()
         self.command = np.zeros(2, np.float32)
+        self.turns.reset()
         if self.safety:
             self.safety.reset()
         if self.trail:
@@ -140,6 +143,8 @@ class Navigator:
         stacked = self.history.push(self.pipeline.gray_stages(self.gray[frame])["output"][None].astype(np.float32))
         if self.action_planes:
             stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
+        if len(self.turns):
+            stacked = with_planes(stacked, self.turns.features())
         if self.goal_range_m is not None:
             goal = (float(goal[0]), float(goal[1]))
             pose = tuple(float(v) for v in pose) if self.needs_pose else None
@@ -176,12 +181,14 @@ class Navigator:
             self.last_observation = self.observe(frame, goal, pose)
         except FrameError:
             self.command = np.zeros(2, np.float32)
+            self.turns.push(0.0)
             raise
         out = self.session.run(None, {self.input_name: self.last_observation})[0][0]
         command = np.clip(out, self.low, self.high).astype(np.float32)
         if self.safety:  # on the newest frame, as the eval controller does
             command = self.safety.command(self.last_observation[0, 0], command)
         self.command = command
+        self.turns.push(float(command[1]))
         return float(self.command[0]), float(self.command[1])
 
 

@@ -8,7 +8,9 @@ steps, the oldest slots repeat the first observation (as at reset). With K = 1 t
 
 `observation.action_planes` appends the previous command as two constant planes after the frames
 (`with_action_planes`): what the policy itself did last, which the camera does not show. In pointgoal the goal's
-three features follow as three more planes (`with_planes`).
+three features follow as three more planes (`with_planes`). `observation.heading_memory_s` (`TurnMemory`): the
+heading change over the last few seconds, from the executed turn rates, as a teacher's values or a student's planes
+after the command's: where it was going, which a hall's middle does not show.
 
 Used by the env (training, eval) and by the torch-free runtime (deploy.Navigator), so the robot sees
 exactly the stack the policy was trained on.
@@ -60,6 +62,39 @@ class History:
     def set_state(self, state: list, dtype: type = np.float32) -> None:
         self.ring.clear()
         self.ring.extend(np.asarray(o, dtype) for o in state)
+
+
+class TurnMemory:
+    """The executed turn rates of the last max(windows_s) seconds, oldest first; `features` gives per window T the
+    heading change over the last T seconds (sum of w dt, over pi, clipped to [-1, 1])."""
+
+    def __init__(self, windows_s: tuple[float, ...], control_hz: float):
+        self.steps = [round(t * control_hz) for t in windows_s]
+        self.dt = 1.0 / control_hz
+        self.rates = np.zeros(max(self.steps, default=0))
+
+    def __len__(self) -> int:
+        return len(self.steps)
+
+    def reset(self) -> None:
+        self.rates[:] = 0.0
+
+    def push(self, w: float) -> None:
+        """The turn rate executed this step."""
+        if len(self.rates):
+            self.rates = np.roll(self.rates, -1)
+            self.rates[-1] = w
+
+    def features(self) -> np.ndarray:
+        turned = [self.rates[len(self.rates) - n:].sum() * self.dt / math.pi for n in self.steps]
+        return np.clip(np.asarray(turned, np.float32), -1.0, 1.0)
+
+    def get_state(self) -> list[float]:
+        return [float(w) for w in self.rates]
+
+    def set_state(self, state: list[float]) -> None:
+        if len(self.rates):
+            self.rates = np.array(state, np.float64)
 
 
 def scaled_command(command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
