@@ -7,3 +7,6 @@
 extends: ../teacher-fast.yaml
 observation:
   heading_memory_s: [3.0, 10.0]
+# Ran 2026-12-23, seeds 40-42: 74.0%, 71.5%, 69.0% of validation 200 (each seed's better file) against the same
+# seeds' 69.5%, 64.5%, 77.5% without it; seed 42's halls 31/50 (17 timeouts) against 44/50. Dropped before its
+# students: no gain beyond a seed's noise (docs/history.md).
