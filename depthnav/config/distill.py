@@ -94,9 +94,9 @@ class DistillConfig:
 
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
-        context (history frames and stride: it imitates from the same span of time), its heading memory and a pointgoal teacher's goal
-        encoding and memory (trail, goal map: the student computes its own, as the collection env gave them), the
-        paper's network."""
+        context (history frames and stride: it imitates from the same span of time), its heading memory, and a
+        pointgoal teacher's goal encoding and memory (trail, goal map: the student computes its own, as the collection
+        env gave them), the paper's network."""
         stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
                             generator=self.generator)
         shared = {k: getattr(teacher_obs, k) for k in STUDENT_SHARES}
@@ -106,8 +106,8 @@ class DistillConfig:
                          safety=self.safety)
 
 
-STUDENT_SHARES = ("history", "history_stride", "heading_memory_s", "goal_range_m", "trail_sectors", "trail_radius_m", "trail_spacing_m",
-                  "goal_map_lookahead_m", "goal_map_reach_m", "goal_map_replan_steps", "goal_map_sectors")
+STUDENT_SHARES = ("history", "history_stride", "heading_memory_s", "goal_range_m", "trail_sectors", "trail_radius_m",
+                  "trail_spacing_m", "goal_map_lookahead_m", "goal_map_reach_m", "goal_map_replan_steps", "goal_map_sectors")
 
 
 def load_distill_config(path: Path, overrides: list[str] | None = None, seed: int | None = None) -> DistillConfig:
