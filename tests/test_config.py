@@ -53,6 +53,7 @@ def test_set_overrides_any_key(tmp_path):
     (GOOD + "camera: {hfov_deg: -87}\n", "camera.hfov_deg: must be in (0, 170) degrees, got -87.0"),
     (GOOD + "preprocess: {keep_rows: 40}\n", "preprocess.keep_rows: must be < 36"),
     (GOOD + "task: {v_max: 0.5}\n", "task.v_max: must be in (0, 0.22] m/s"),
+    (GOOD + "task: {v_min: 0.1}\n", "task.v_min: must be in [-v_max, 0] m/s (0: no reverse gear), got 0.1"),
     (GOOD + "task: {wall_follow_m: 0}\n", "task.wall_follow_m: must be > 0, got 0"),
     (GOOD + "task: {wall_follow_towards_goal: true}\n", "task.wall_follow_towards_goal: needs progress_reward > 0"),
     (GOOD + "task: {step_penalty: -1}\n", "task.step_penalty: must be >= 0, got -1"),

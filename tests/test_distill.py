@@ -15,7 +15,7 @@ from depthnav.rl import checkpoint as ckpt
 from depthnav.rl.checkpoint import load_policy
 from depthnav.cli import app
 from depthnav.config.strictyaml import Invalid
-from depthnav.config.schema import NetworkConfig, ObservationConfig, RunConfig, StageConfig
+from depthnav.config.schema import NetworkConfig, ObservationConfig, RunConfig, StageConfig, TaskConfig
 from depthnav.config.distill import DistillConfig, load_distill_config
 from depthnav.rl.distill import _fit, distill, keyframe_weights, normalized
 from depthnav.rl.policy import ActorCritic
@@ -23,12 +23,12 @@ from depthnav.rl.policy import ActorCritic
 runner = CliRunner()
 
 
-def save_policy(path: Path, kind: str, seed: int = 0, **observation) -> Path:
-    config = RunConfig(stages=(StageConfig(name="s", world="maze", max_steps=1),),
+def save_policy(path: Path, kind: str, seed: int = 0, task: TaskConfig = TaskConfig(), **observation) -> Path:
+    config = RunConfig(stages=(StageConfig(name="s", world="maze", max_steps=1),), task=task,
                        observation=ObservationConfig(kind=kind, **observation), network=NetworkConfig(fc1=32, fc2=32))
     shape = (35,) if kind == "ranges" else (1, 27, 64)
     torch.manual_seed(seed)
-    policy = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
+    policy = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max, v_min=config.task.v_min)
     ckpt.save(path, ckpt.policy_payload(policy, config))
     return path
 
@@ -242,6 +242,10 @@ def test_co_teachers_label_with_the_median_of_the_teachers_actions(tmp_path):
     mixed = replace(config, co_teachers=(other,))
     with pytest.raises(CheckpointError, match="co_teachers must share it"):
         _teacher(mixed, _load_teacher(mixed))
+    reverse = str(save_policy(tmp_path / "reverse.pt", "ranges", 4, task=TaskConfig(v_min=-0.1)))
+    geared = replace(config, co_teachers=(reverse,))
+    with pytest.raises(CheckpointError, match="task.v_min"):
+        _teacher(geared, _load_teacher(geared))
     with pytest.raises(Invalid, match="policy teacher"):
         DistillConfig(teacher="expert", co_teachers=(files[1],))
 
@@ -343,3 +347,20 @@ def test_collection_behind_the_stop_drives_the_students_steps_through_it(tmp_pat
     assert runs[True][2]["collisions"] < runs[False][2]["collisions"]
     with pytest.raises(Invalid, match="needs the student.s stop"):
         DistillConfig(teacher=str(teacher_path), collect_behind_stop=True)
+
+
+def test_a_student_drives_its_teachers_reverse_gear(tmp_path):
+    """A teacher with a reverse gear (task.v_min < 0) labels reverses: its student's actions span the same range,
+    whatever the student's file says, and the stored config carries it to eval and export."""
+    teacher = save_policy(tmp_path / "teacher.pt", "ranges", task=TaskConfig(v_min=-0.1))
+    with torch.no_grad():
+        raw = ckpt.load(teacher)
+        raw["policy"]["actor_head.bias"][0] = -3.0  # the teacher reverses (v ~ -0.1 m/s) nearly everywhere
+        ckpt.save(teacher, raw)
+    config = DistillConfig(teacher=str(teacher), worlds=("maze",), rounds=1, frames_per_round=120, epochs=60,
+                           validation_episodes=1, validation_time_s=2, workers=1, network=NetworkConfig(fc1=32, fc2=32))
+    distill(config, tmp_path / "run", False, lambda row: None)
+    student, stored, _ = load_policy(tmp_path / "run" / "student.pt")
+    assert stored.task.v_min == -0.1
+    frames = torch.rand(20, *student.input_shape)
+    assert (student.act(frames, deterministic=True)[0][:, 0] < -0.02).all()  # it learnt to reverse as labelled

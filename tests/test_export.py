@@ -49,7 +49,7 @@ def test_contract_holds_everything_a_robot_needs(exported):
     assert contract["preprocessing"]["noise"] is False
     assert contract["grayscale"]["gray_max_m"] == 7.3
     assert contract["camera"]["width"] == 640 and contract["camera"]["hfov_deg"] == 87.0
-    assert contract["limits"] == {"v_max": 0.22, "w_max": 0.5} and contract["control_hz"] == 10.0
+    assert contract["limits"] == {"v_max": 0.22, "w_max": 0.5, "v_min": 0.0} and contract["control_hz"] == 10.0
     assert contract["source"]["sha256"] == ckpt_hash(path)
     assert contract["parity"]["max_abs_diff"] <= 1e-5 and contract["parity"]["passed"]
     assert "max_abs_diff" in contract["quantized"]

@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 import torch
 
 from depthnav.rl import checkpoint as ckpt
-from depthnav.config.schema import NetworkConfig, RunConfig, StageConfig
+from depthnav.config.schema import NetworkConfig, RunConfig, StageConfig, TaskConfig
 from depthnav.rl.policy import ActorCritic
 
 
@@ -101,3 +102,20 @@ def test_save_load_gives_the_same_deterministic_action(tmp_path):
     obs = torch.randn(8, 1, 27, 64)
     assert torch.equal(policy.act(obs, deterministic=True)[0], loaded.act(obs, deterministic=True)[0])
     assert loaded_config == config
+
+
+def test_a_reverse_gear_widens_the_speed_range_with_the_true_density_and_comes_back_from_the_file(tmp_path):
+    """task.v_min < 0: v spans [v_min, v_max]; log|da/du| is the squash's own Jacobian; the range is the stored
+    config's, not the weights' (files from before the gear load unchanged)."""
+    torch.manual_seed(0)
+    policy = ActorCritic(NetworkConfig(), (1, 27, 64), 0.22, 0.5, v_min=-0.1)
+    ends = policy.squash(torch.tensor([[-30.0, 0.0], [30.0, 0.0], [0.0, 0.0]]))
+    assert ends[:, 0].tolist() == pytest.approx([-0.1, 0.22, 0.06])
+    u = torch.tensor([0.3, -0.7])
+    jacobian = torch.autograd.functional.jacobian(lambda x: policy.squash(x[None])[0], u)
+    assert policy.log_abs_det_jacobian(u[None]).item() == pytest.approx(torch.logdet(jacobian).item(), abs=1e-5)
+    assert "v_min" not in policy.state_dict()
+    config = RunConfig(stages=(StageConfig(name="a", world="maze", max_steps=10),), task=TaskConfig(v_min=-0.1))
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(policy, config))
+    loaded = ckpt.load_policy(tmp_path / "p.pt")[0]
+    assert loaded.squash(torch.tensor([[-30.0, 0.0]]))[0, 0].item() == pytest.approx(-0.1)

@@ -140,12 +140,16 @@ def test_collection_bootstraps_a_truncated_episode_from_its_final_observation(ti
 
 def test_a_rollout_collected_in_the_workers_replays_step_by_step_in_one_env(tiny_curriculum, tmp_path, monkeypatch):
     """The fast backend's rollout (VecEnv.rollout): every env's frames, rewards and episode ends are what stepping
-    a fresh env with the recorded actions gives; u, log N(u), V and the bootstrap values are the policy's."""
+    a fresh env with the recorded actions gives; u, log N(u), V and the bootstrap values are the policy's. With a
+    reverse gear (task.v_min < 0), so the workers' copies of the policy must squash onto the trainer's range."""
+    from dataclasses import replace
+
     from depthnav.rl import train as training
     from depthnav.config.schema import load_run_config
     from depthnav.envs.vecenv import VecEnv
 
     config = load_run_config(tiny_curriculum)
+    config = replace(config, task=replace(config.task, v_min=-0.1))
     stage = config.stages[1]
     assert stage.sim == "fast"
     captured = {}
@@ -178,13 +182,14 @@ def test_a_rollout_collected_in_the_workers_replays_step_by_step_in_one_env(tiny
         dist = policy.distribution(batch["obs"])
         assert torch.allclose(batch["u"], dist.mean + dist.stddev * noise.reshape(-1, 2), atol=1e-5)
         assert torch.allclose(batch["log_prob"], dist.log_prob(batch["u"]).sum(-1), atol=1e-4)
-    ends = 0
+    ends, reversed_ = 0, 0
     for i in range(n):
         env = spec.make()
         frame = env.reset(seed=seeds[i])[0]
         for t in range(steps):
             assert np.array_equal(frame, obs_t[t, i].numpy()), (t, i)
             action = policy.squash(u_t[t, i][None])[0].numpy()
+            reversed_ += action[0] < 0
             frame, _, terminated, truncated, _ = env.step(action)
             if terminated or truncated:
                 ends += 1
@@ -195,3 +200,4 @@ def test_a_rollout_collected_in_the_workers_replays_step_by_step_in_one_env(tiny
         assert np.array_equal(frame, last_obs[i])
         env.close()
     assert ends == trainer.progress.episodes
+    assert reversed_ > 0  # the replay covers reversing steps

@@ -53,9 +53,9 @@ def test_it_lets_the_floor_and_far_obstacles_through_and_turns_before_a_near_one
     assert stop.command(frame(with_brick(floor_scene(), 0.3, slice(0, 10))), drive) is drive  # not ahead
     # near and ahead: a turn in place, the way the policy was turning, kept while the brick is there
     assert stop.command(frame(with_brick(floor_scene(), 0.3)), drive).tolist() == [0.0, W_MAX]
-    assert stop.command(frame(with_brick(floor_scene(), 0.3)), -drive).tolist() == [0.0, W_MAX]
-    back = -drive
-    assert stop.command(frame(floor_scene()), back) is back and stop.turn == 0.0  # clear: released
+    other = np.array([0.2, -0.3], np.float32)
+    assert stop.command(frame(with_brick(floor_scene(), 0.3)), other).tolist() == [0.0, W_MAX]
+    assert stop.command(frame(floor_scene()), other) is other and stop.turn == 0.0  # clear: released
     # a policy going straight is turned toward the more open half: here a wall near on the left
     scene = with_brick(floor_scene(), 0.3)
     scene[:19, :24] = 0.8
@@ -114,6 +114,27 @@ def test_the_last_resort_turns_away_from_what_is_near_anywhere_in_view_and_backs
 def test_a_reverse_reads_as_standing_still_in_the_policys_previous_command():
     assert scaled_command(np.array([-0.1, 0.5]), 0.2, 1.0).tolist() == [0.0, 0.5]
     assert scaled_command(np.array([0.1, -0.5]), 0.2, 1.0).tolist() == [0.5, -0.5]
+    # a policy with a reverse gear reads its own reverse, down to its v_min
+    assert scaled_command(np.array([-0.05, 0.5]), 0.2, 1.0, v_min=-0.1).tolist() == [-0.25, 0.5]
+    assert scaled_command(np.array([-0.2, 0.5]), 0.2, 1.0, v_min=-0.1).tolist() == [-0.5, 0.5]
+
+
+def test_a_policys_own_reverse_backs_off_what_is_ahead_unless_it_remembers_something_behind():
+    """A reverse gear's command (v < 0) backs away from what is ahead: neither the stop ahead nor the last resort
+    turns it; it passes while the footprint's way back meets no remembered point, else it is a turn in place."""
+    cfg = replace(CONFIG, safety=SafetyConfig(stop_m=0.4, horizon_s=2.0, near_m=0.3))
+    back = np.array([-0.1, 0.2], np.float32)
+    near_ahead = frame(with_brick(floor_scene(), 0.25))
+    stop = safety_stop(cfg)
+    assert stop.command(near_ahead, np.array([0.2, 0.2], np.float32))[0] == 0.0  # driving on: turned
+    assert stop.command(near_ahead, back) is back and stop.turn == 0.0
+    for behind_m, passes in ((-0.5, True), (-0.115, False)):  # the footprint's rear edge is 0.099 m back
+        stop.reset()
+        stop.points, stop.counts = np.array([[behind_m] * 5, np.linspace(-0.05, 0.05, 5)]), [5]
+        got = stop.command(near_ahead, back)
+        assert (got is back) == passes and (passes or got.tolist() == pytest.approx([0.0, 0.2]))
+    no_memory = safety_stop(replace(CONFIG, safety=SafetyConfig(stop_m=0.4)))
+    assert no_memory.command(near_ahead, back) is back
 
 
 def test_the_arc_checks_cut_to_points_near_the_path_counts_what_testing_every_point_counts():
@@ -150,6 +171,29 @@ class Straight:
 
     def act_one(self, obs, deterministic=True):
         return np.array([CONFIG.task.v_max, 0.0], np.float32)
+
+
+class Backer:
+    """A 'policy' that reverses slowly whatever it sees (the stop's last resort's command, say)."""
+
+    def act_one(self, obs, deterministic=True):
+        return np.array([-0.1, 0.0], np.float32)
+
+
+def test_an_eval_episode_executes_a_reverse_as_the_robot_does():
+    """run_episode keeps commands inside the robot's ranges, not a forward-only policy's: a stop's reverse moves the
+    robot back in eval as on the robot, and reversing is not standing still."""
+    spec = EnvSpec("corridor", CONFIG.camera, PRE, replace(CONFIG.task, max_episode_steps=5), train=False, sim="fast")
+    env = spec.make()
+    poses = []
+    try:
+        result = run_episode(env, LearnedController(Backer()), 0, on_step=lambda e, o, i: poses.append(i["pose"]))
+    finally:
+        env.close()
+    x, y, yaw = result.spawn
+    back = [(p[0] - x) * np.cos(yaw) + (p[1] - y) * np.sin(yaw) for p in poses]
+    assert back[-1] == pytest.approx(-0.1 * 0.1 * len(poses), abs=1e-3)
+    assert result.longest_standstill_s == 0.0
 
 
 def test_in_the_env_it_turns_a_straight_driver_away_from_what_it_would_hit():
@@ -201,3 +245,25 @@ def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_doe
     assert reversed_ == (2 if near_m else 0)  # the box 0.3 m ahead fills both halves within near_m: it backs off
     old = {k: v for k, v in contract.items() if k != "safety"}  # a contract written before the stop: none
     assert Navigator(old, tmp_path / "export").safety is None
+
+
+def test_the_navigator_drives_a_reverse_gear_as_the_eval_controller_does(tmp_path):
+    """A policy with a reverse gear: the contract's limits carry v_min, the torch-free runtime clips to it and its
+    stop lets the reverse through as the eval controller's does."""
+    torch.manual_seed(0)
+    config = replace(CONFIG, task=replace(CONFIG.task, v_min=-0.1),
+                     safety=SafetyConfig(stop_m=0.4, horizon_s=2.0, near_m=0.35))
+    policy = ActorCritic(config.network, (1, 27, 64), config.task.v_max, W_MAX, v_min=-0.1)
+    with torch.no_grad():
+        policy.actor_head.bias[0] = -2.0  # v ~ -0.094 m/s
+    path = tmp_path / "policy.pt"
+    ckpt.save(path, ckpt.policy_payload(policy, config))
+    contract = export(path, tmp_path / "export", frames=4, int8=False)
+    assert contract["limits"]["v_min"] == -0.1
+    nav = Navigator.from_export(tmp_path / "export")
+    controller = LearnedController(policy, safety=safety_stop(config))
+    raw = np.full((360, 640), 300, np.uint16)  # a wall 0.3 m ahead: driving on, the stop and last resort would turn
+    for _ in range(3):
+        got = np.array(nav.act(raw))
+        assert np.abs(got - controller.act(nav.last_observation[0], None)).max() <= 1e-5
+        assert got[0] == pytest.approx(-0.094, abs=1e-3)

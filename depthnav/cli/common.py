@@ -110,9 +110,10 @@ def print_report(report: dict) -> None:
         rows.insert(4, ("success by family", ", ".join(f"{f} {c['success']}/{sum(c.values())}"
                                                          for f, c in report["by_family"].items())))
     fail = report.get("failures") or {}
-    if fail.get("collisions_turning_in_place") or fail.get("collisions_driving"):
-        rows.insert(3, ("collisions driving / turning in place",
-                        f"{fail['collisions_driving']} / {fail['collisions_turning_in_place']}"))
+    if fail.get("collisions_turning_in_place") or fail.get("collisions_driving") or fail.get("collisions_reversing"):
+        rows.insert(3, ("collisions driving / turning in place / reversing",
+                        f"{fail['collisions_driving']} / {fail['collisions_turning_in_place']} / "
+                        f"{fail.get('collisions_reversing', 0)}"))
     if "success_by_detour" in fail:
         left, after = fail["timeouts_by_remaining_m"], [k for k, _ in rows].index("timeout rate") + 1
         rows[after:after] = [

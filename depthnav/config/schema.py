@@ -163,6 +163,10 @@ class TaskConfig:
     control_hz: float = 10.0
     v_max: float = V_MAX
     w_max: float = W_MAX
+    # the policy's lowest speed: 0 drives forward only (the paper); below 0 a reverse gear down to that speed (m/s),
+    # so a policy can back off an obstacle it stands before instead of turning in place into it (the camera looks
+    # forward only: what it reverses into it saw on the way in)
+    v_min: float = 0.0
     depth_rule: bool = True  # the paper's collision rule, on the artefact-free frame
     depth_rule_value: int = 7  # grayscale value counted as "touching"
     depth_rule_fraction: float = 0.05
@@ -215,6 +219,7 @@ class TaskConfig:
         check(self.max_episode_steps >= 1, "max_episode_steps", f"must be >= 1, got {self.max_episode_steps}")
         check(0 < self.control_hz <= 100, "control_hz", f"must be in (0, 100], got {self.control_hz}")
         check(0 < self.v_max <= V_MAX, "v_max", f"must be in (0, {V_MAX}] m/s (the robot's range), got {self.v_max}")
+        check(-self.v_max <= self.v_min <= 0, "v_min", f"must be in [-v_max, 0] m/s (0: no reverse gear), got {self.v_min}")
         check(0 < self.w_max <= W_MAX, "w_max", f"must be in (0, {W_MAX}] rad/s (the robot's range), got {self.w_max}")
         check(0 < self.depth_rule_fraction < 1, "depth_rule_fraction", "must be in (0, 1)")
 

@@ -135,7 +135,7 @@ class DepthNavEnv(gym.Env):
         if normalized_actions:
             self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         else:
-            self.action_space = gym.spaces.Box(np.array([0.0, -self.task.w_max], np.float32),
+            self.action_space = gym.spaces.Box(np.array([self.task.v_min, -self.task.w_max], np.float32),
                                                np.array([self.task.v_max, self.task.w_max], np.float32))
         self.dt = 1.0 / self.task.control_hz
         rule_value = self.task.depth_rule_value * self.camera_config.gray_max_m / 255.0
@@ -247,8 +247,8 @@ class DepthNavEnv(gym.Env):
             raise ValueError(f"action must be finite (v, w), got {list(np.asarray(action).ravel())}")
         if self.normalized_actions:
             a = np.clip(np.asarray(action, np.float64), -1.0, 1.0)
-            action = ((a[0] + 1) / 2 * self.task.v_max, a[1] * self.task.w_max)
-        v = float(np.clip(action[0], -self.task.v_max, self.task.v_max))  # v < 0: the stop's last resort
+            action = (self.task.v_min + (a[0] + 1) / 2 * (self.task.v_max - self.task.v_min), a[1] * self.task.w_max)
+        v = float(np.clip(action[0], -self.task.v_max, self.task.v_max))  # v < 0: a reverse gear or the stop's last resort
         w = float(np.clip(action[1], -self.task.w_max, self.task.w_max))
         if self.task.action_latency_steps:
             (v, w), self.pending = self.pending.tolist(), np.array([v, w], np.float32)
@@ -324,7 +324,8 @@ class DepthNavEnv(gym.Env):
         else:
             obs = ranges / self.observation.max_range_m
         if self.observation.last_action:
-            obs = np.concatenate([obs, scaled_command(self.last_action, self.task.v_max, self.task.w_max)])
+            obs = np.concatenate([obs, scaled_command(self.last_action, self.task.v_max, self.task.w_max,
+                                                        self.task.v_min)])
         if len(self.turns):
             obs = np.concatenate([obs, self.turns.features()])
         if self.pointgoal:
@@ -389,7 +390,7 @@ class DepthNavEnv(gym.Env):
         if self.observation.kind != "depth":
             return stacked
         if self.observation.action_planes:
-            stacked = with_action_planes(stacked, self.last_action, self.task.v_max, self.task.w_max)
+            stacked = with_action_planes(stacked, self.last_action, self.task.v_max, self.task.w_max, self.task.v_min)
         if len(self.turns):
             stacked = with_planes(stacked, self.turns.features())
         return with_planes(stacked, self.goal_features()) if self.pointgoal else stacked

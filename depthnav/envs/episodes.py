@@ -101,11 +101,14 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
     standing = longest_standing = 0  # steps in a row (and the most of them) with the robot held still
     hit_class = hit_surface = collision = None
     v_max, w_max = env.task.v_max, env.task.w_max
+    # the robot's ranges, not the policy's action space: a safety stop's reverse (its last resort) must reach the
+    # wheels here as it does on the robot (deploy.Navigator), where a forward-only policy's range would make it a stop
+    low, high = np.array([-v_max, -w_max], np.float32), np.array([v_max, w_max], np.float32)
     while True:
-        action = np.clip(controller.act(obs, env), env.action_space.low, env.action_space.high)
+        action = np.clip(controller.act(obs, env), low, high)
         obs, _, _, truncated, info = env.step(action)
         steps += 1
-        slow, turn = float(action[0]) < 0.1 * v_max, abs(float(action[1]))
+        slow, turn = abs(float(action[0])) < 0.1 * v_max, abs(float(action[1]))
         abs_w += turn
         spin_steps += slow and turn > 0.2
         standing = standing + 1 if slow and turn < 0.1 * w_max else 0

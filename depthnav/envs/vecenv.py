@@ -189,7 +189,7 @@ def _rollout(slots: list[_Slot], policy: dict[str, Any], obs: np.ndarray, noise:
     import torch
 
     torch.set_num_threads(1)
-    build = (policy["network"], policy["shape"], policy["v_max"], policy["w_max"])
+    build = (policy["network"], policy["shape"], policy["v_max"], policy["w_max"], None, policy["v_min"])
     if _POLICY.get("build") != build:  # the trainer's network class comes with the message: envs import no rl code
         _POLICY.update(build=build, net=policy["factory"](*build).to(memory_format=torch.channels_last))
     net = _POLICY["net"]

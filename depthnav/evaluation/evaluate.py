@@ -92,19 +92,20 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
     }
 
 
-TURNING_V = 0.05  # m/s: a collision at a lower speed happened turning in place
+TURNING_V = 0.05  # m/s: a collision at a lower speed happened turning in place; below -TURNING_V, reversing
 DETOURS = (1.2, 1.6)  # shortest path over straight line: near-straight, a detour, a long way round
 STOOD_S = 10.0  # a failure "stood still" when the robot was held still this long at some point of its episode
 
 
 def failures(results: list[EpisodeResult]) -> dict[str, Any]:
-    """Where a policy fails, by situation: collisions driving or turning in place; for pointgoal also timeouts by
+    """Where a policy fails, by situation: collisions driving, turning in place or reversing; for pointgoal also timeouts by
     the shortest path left (stopped short of the goal, or trapped far from it) and success by the detour the
     layout asks (shortest path over straight line from the spawn); and the failures in which the robot stood
     still for STOOD_S or more (a policy stuck on an unchanging frame)."""
     hits = [r for r in results if r.outcome == "collision" and r.last_command is not None]
-    out: dict[str, Any] = {"collisions_turning_in_place": sum(r.last_command[0] < TURNING_V for r in hits),
+    out: dict[str, Any] = {"collisions_turning_in_place": sum(abs(r.last_command[0]) < TURNING_V for r in hits),
                            "collisions_driving": sum(r.last_command[0] >= TURNING_V for r in hits),
+                           "collisions_reversing": sum(r.last_command[0] <= -TURNING_V for r in hits),
                            "failures_after_standing_still": {
                                kind: sum(r.outcome == kind and r.longest_standstill_s >= STOOD_S for r in results)
                                for kind in ("collision", "timeout")}}

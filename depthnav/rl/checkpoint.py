@@ -112,7 +112,7 @@ def policy_from(data: dict[str, Any], path: Path) -> tuple[ActorCritic, RunConfi
     shape = tuple(data.get("input_shape", (1, 27, 64)))
     critic_shape = data.get("critic_shape")  # an asymmetric critic's input (files without one: the actor's)
     policy = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max,
-                         None if critic_shape is None else tuple(critic_shape))
+                         None if critic_shape is None else tuple(critic_shape), config.task.v_min)
     try:
         policy.load_state_dict(data["policy"])
     except (RuntimeError, KeyError, TypeError) as exc:

@@ -66,8 +66,11 @@ class _PolicyTeacher:
                 raise CheckpointError(f"{path}: not a ranges teacher (observation.kind is {config.observation.kind})")
             if self.policies and config.observation != self.observation:
                 raise CheckpointError(f"{path}: its observation differs from {paths[0]}'s; co_teachers must share it")
+            if self.policies and config.task.v_min != self.v_min:
+                raise CheckpointError(f"{path}: its task.v_min ({config.task.v_min}) differs from {paths[0]}'s "
+                                      f"({self.v_min}); co_teachers must share it")
             self.policies.append(policy)
-            self.observation = config.observation
+            self.observation, self.v_min = config.observation, config.task.v_min
         self.privileged = True
         self.ends_at_goal = False  # it has an action everywhere: collection roams on past the goal as before
 
@@ -86,6 +89,7 @@ class _ExpertTeacher:
 
     def __init__(self, task: TaskConfig, behind_m: float):
         self.expert = GoalFieldExpert(task, behind_m=behind_m)
+        self.v_min = task.v_min
         self.observation, self.privileged = ObservationConfig(), False  # single frames for the student
         self.ends_at_goal = True  # the field is flat there: no action to learn, so an episode ends at the goal
 
@@ -125,7 +129,8 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
     config, teacher_files, student_state, beta, seed, frames = args
     torch.set_num_threads(1)
     teacher = _teacher(config, teacher_files)
-    student = ActorCritic(config.network, student_state["shape"], config.task.v_max, config.task.w_max)
+    student = ActorCritic(config.network, student_state["shape"], config.task.v_max, config.task.w_max,
+                          v_min=config.task.v_min)
     student.load_state_dict(student_state["weights"])
     student.eval()
     rng = np.random.default_rng(seed)
@@ -223,13 +228,15 @@ def _rounds(config: DistillConfig, run_dir: Path, teacher_files: list[dict] | No
             report: Callable[[dict], None]) -> dict:
     """The rounds from the first unfinished one; each ends with its data, student.pt if best, then latest.pt."""
     teacher = _teacher(config, teacher_files)
+    # the student drives the teacher's gears: its actions' range is the teacher's (a reverse gear or none)
+    config = replace(config, task=replace(config.task, v_min=teacher.v_min))
     teacher_sha = _teacher_sha(config)
     torch.manual_seed(config.seed)
     student_config = config.student_run_config(teacher.observation)
     probe = _env(config, config.worlds[0], teacher, train=False)
     shape = probe.observation_space.shape
     probe.close()
-    student = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max)
+    student = ActorCritic(config.network, shape, config.task.v_max, config.task.w_max, v_min=config.task.v_min)
     optimizer = torch.optim.Adam(student.actor_parameters(), lr=config.lr)
     goal_planes = len(goal_bounds(student_config.observation)[0]) if student_config.task.kind == "pointgoal" else 0
     share = -(-config.frames_per_round // config.workers)

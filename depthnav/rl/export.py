@@ -148,7 +148,7 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "sensor": {"model": "Intel RealSense D455", "depth_units_m": 0.001, "format": "uint16 millimetres, 0 = no data",
                    "min_range_m": cam.min_range_m, "max_range_m": cam.max_range_m},
         "camera": contract_camera(cam),
-        "limits": {"v_max": config.task.v_max, "w_max": config.task.w_max},
+        "limits": {"v_max": config.task.v_max, "w_max": config.task.w_max, "v_min": config.task.v_min},
         "control_hz": config.task.control_hz,
         # the model's input stacks the preprocessed frames of steps t, t-stride, ... (newest first, history.py)
         "history": {"frames": config.observation.history, "stride": config.observation.history_stride},

@@ -8,8 +8,8 @@ Choices the paper leaves open, and why:
   trains them with learning rates 300x apart (1e-5, 3e-3); a shared trunk would be driven almost
   entirely by the value loss at 3e-3. Gradient norms are clipped per network for the same reason.
 - The actor head's 4 outputs are the means and stds of two Gaussians over pre-squash values u.
-  Actions are a = (v, w) = (v_max * (tanh(u_v) + 1) / 2, w_max * tanh(u_w)): always inside the
-  robot's ranges, with log p(a) = log N(u) - sum log|da/du| (the change of variables). PPO's ratio
+  Actions are a = (v, w) = (v_min + (v_max - v_min) * (tanh(u_v) + 1) / 2, w_max * tanh(u_w)): always inside
+  the robot's ranges (v_min = 0 unless the task has a reverse gear), with log p(a) = log N(u) - sum log|da/du| (the change of variables). PPO's ratio
   only needs log N(u) (the Jacobian cancels), but log_prob_action() returns the true density.
   The entropy bonus uses the Gaussian entropy of u (the squashed one has no closed form).
 - Evaluation uses the means: a = squash(mean).
@@ -60,7 +60,7 @@ class ActorCritic(nn.Module):
     """Actor (4 outputs: mean and std of v and w, before squashing) and critic (1 output)."""
 
     def __init__(self, net: NetworkConfig, input_shape: tuple[int, ...], v_max: float, w_max: float,
-                 critic_shape: tuple[int, ...] | None = None):
+                 critic_shape: tuple[int, ...] | None = None, v_min: float = 0.0):
         super().__init__()
         self.input_shape = tuple(input_shape)
         self.critic_shape = tuple(critic_shape) if critic_shape is not None else self.input_shape
@@ -71,7 +71,9 @@ class ActorCritic(nn.Module):
         self.critic_head = nn.Linear(net.fc2, 1)
         self.register_buffer("v_max", torch.tensor(float(v_max)))
         self.register_buffer("w_max", torch.tensor(float(w_max)))
-        with torch.no_grad():  # small initial means (v ~ v_max / 2, w ~ 0), std ~ init_std
+        # from the config, not the weights: files written before the reverse gear have no such entry
+        self.register_buffer("v_min", torch.tensor(float(v_min)), persistent=False)
+        with torch.no_grad():  # small initial means (v ~ (v_min + v_max) / 2, w ~ 0), std ~ init_std
             self.actor_head.weight.mul_(0.01)
             self.actor_head.bias.zero_()
             self.actor_head.bias[2:] = math.log(math.expm1(net.init_std - LOG_STD_FLOOR))
@@ -92,14 +94,14 @@ class ActorCritic(nn.Module):
         return self.critic_head(self.critic_trunk(critic_obs)).squeeze(-1)
 
     def squash(self, u: torch.Tensor) -> torch.Tensor:
-        """Pre-squash u -> (v, w) inside [0, v_max] x [-w_max, w_max]."""
+        """Pre-squash u -> (v, w) inside [v_min, v_max] x [-w_max, w_max]."""
         t = torch.tanh(u)
-        return torch.stack([self.v_max * (t[:, 0] + 1) / 2, self.w_max * t[:, 1]], dim=1)
+        return torch.stack([self.v_min + (self.v_max - self.v_min) * (t[:, 0] + 1) / 2, self.w_max * t[:, 1]], dim=1)
 
     def log_abs_det_jacobian(self, u: torch.Tensor) -> torch.Tensor:
         # d tanh(u)/du = 1 - tanh^2 = 4 / (e^u + e^-u)^2, written stably as 2 (log 2 - u - softplus(-2u))
         log_dtanh = 2 * (math.log(2) - u - F.softplus(-2 * u))
-        scale = torch.log(torch.stack([self.v_max / 2, self.w_max]))
+        scale = torch.log(torch.stack([(self.v_max - self.v_min) / 2, self.w_max]))
         return (log_dtanh + scale).sum(-1)
 
     def log_prob_action(self, obs: torch.Tensor, u: torch.Tensor) -> torch.Tensor:

@@ -110,7 +110,8 @@ class Trainer:
         if config.ppo.critic == "privileged":
             self.critic_shape = (probe.privileged_bounds()[0].size * config.observation.history,)
         probe.close()
-        self.policy = ActorCritic(config.network, self.obs_shape, config.task.v_max, config.task.w_max, self.critic_shape)
+        self.policy = ActorCritic(config.network, self.obs_shape, config.task.v_max, config.task.w_max, self.critic_shape,
+                                  config.task.v_min)
         self.policy.to(memory_format=torch.channels_last)  # max-pool and conv backward run ~2x faster so on CPU
         self.optimizer = make_optimizer(self.policy, config.ppo)
         self.workers = num_workers(config)
@@ -199,7 +200,7 @@ class Trainer:
         steps = max(1, cfg.ppo.rollout_steps // self.n_envs)
         noise = torch.randn(steps, self.n_envs, 2).numpy()
         policy = {"factory": ActorCritic, "network": cfg.network, "shape": self.obs_shape, "v_max": cfg.task.v_max,
-                  "w_max": cfg.task.w_max,
+                  "w_max": cfg.task.w_max, "v_min": cfg.task.v_min,
                   # numpy, not tensors: a tensor crosses the pipe as shared memory whose file descriptor the worker
                   # fetches from this process afterwards, and a worker killed in that exchange printed a traceback here
                   "state_dict": {k: v.detach().cpu().numpy() for k, v in self.policy.state_dict().items()}}

@@ -85,7 +85,7 @@ class Navigator:
         history = contract.get("history", {"frames": 1, "stride": 1})  # contracts before temporal context
         self.history = History(history["frames"], history["stride"])
         limits = contract["limits"]
-        self.low = np.array([0.0, -limits["w_max"]], np.float32)
+        self.low = np.array([limits.get("v_min", 0.0), -limits["w_max"]], np.float32)  # contracts before the reverse gear: 0
         self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
         self.action_planes = bool(contract.get("action_planes", False))  # contracts before it: frames only
         self.turns = TurnMemory(tuple(contract.get("heading_memory_s", ())), contract["control_hz"])
@@ -142,7 +142,8 @@ class Navigator:
             raise FrameError("frame is all holes (no depth data): refusing to produce a command")
         stacked = self.history.push(self.pipeline.gray_stages(self.gray[frame])["output"][None].astype(np.float32))
         if self.action_planes:
-            stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]))
+            stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]),
+                                         float(self.low[0]))
         if len(self.turns):
             stacked = with_planes(stacked, self.turns.features())
         if self.goal_range_m is not None:

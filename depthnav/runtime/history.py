@@ -97,16 +97,18 @@ class TurnMemory:
             self.rates = np.array(state, np.float64)
 
 
-def scaled_command(command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
-    """A command (v, w) as (v / v_max, w / w_max), in [0, 1] x [-1, 1]: the student's planes and the teacher's
-    last_action both read it so. A reverse (the safety stop's last resort) reads as standing still: no policy saw one."""
+def scaled_command(command: np.ndarray, v_max: float, w_max: float, v_min: float = 0.0) -> np.ndarray:
+    """A command (v, w) as (v / v_max, w / w_max), in [v_min / v_max, 1] x [-1, 1]: the student's planes and the
+    teacher's last_action both read it so. A reverse below the policy's own v_min (the safety stop's last resort
+    reversing a forward-only policy) reads as v_min: no such policy saw one."""
     scaled = np.asarray(command, np.float32) / np.array([v_max, w_max], np.float32)
-    return np.clip(scaled, np.array([0.0, -1.0], np.float32), np.array([1.0, 1.0], np.float32))
+    return np.clip(scaled, np.array([v_min / v_max, -1.0], np.float32), np.array([1.0, 1.0], np.float32))
 
 
-def with_action_planes(frames: np.ndarray, command: np.ndarray, v_max: float, w_max: float) -> np.ndarray:
+def with_action_planes(frames: np.ndarray, command: np.ndarray, v_max: float, w_max: float, v_min: float = 0.0
+                       ) -> np.ndarray:
     """The stacked frames (K x H x W) then two constant planes, the previous command's v / v_max and w / w_max."""
-    return with_planes(frames, scaled_command(command, v_max, w_max))
+    return with_planes(frames, scaled_command(command, v_max, w_max, v_min))
 
 
 def goal_in_robot_frame(goal: tuple[float, float], x: float, y: float, yaw: float) -> tuple[float, float]:

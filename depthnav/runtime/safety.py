@@ -24,6 +24,9 @@ and test is the depth rule (planar depth under 0.2 m in view), none a contact; i
 not look, until its planar depth fell under 0.2 m; a turn away takes it out of view. Acting on commands at any speed
 it fired on fast passes too, 1-4 steps an episode, and the turns sent the roamer elsewhere (timeouts 8.5 -> 17.0% of
 validation 200).
+A policy's own reverse (a reverse gear, `task.v_min` < 0) backs away from what is ahead, so neither the stop ahead nor
+the last resort acts on it: it passes while the footprint's way back is clear of remembered points, else becomes a
+turn in place.
 
 Numpy only: the eval controller (evaluation/evaluate.py) and the torch-free robot runtime (deploy.Navigator)
 run this same code, the Navigator from the parameters the export contract stores.
@@ -46,7 +49,8 @@ STEPS_PER_S = 10  # the arc check's poses per second of its horizon
 REACH_M = 1.0  # the arc check remembers obstacle pixels this near
 BACK_M_S = 0.1  # the last resort's reverse speed
 BACK_S = 1.0  # the longest the last resort reverses in one go (0.1 m at BACK_M_S)
-CREEP_M_S = 0.05  # the last resort acts on policy commands slower than this
+CREEP_M_S = 0.05  # the last resort acts on policy commands slower than this (and not reversing)
+BACK_CHECK_S = 0.3  # a reverse passes while the footprint's way back for this long meets no remembered point
 
 
 def row_tangents(params: PipelineParams, camera_rows: int, vfov_deg: float) -> np.ndarray:
@@ -135,8 +139,10 @@ class SafetyStop:
         side = width // SECTORS * 2
         ahead = obstacle[:, side : width - side] & (depth[:, side : width - side] < self.stop_m)
         # the last resort's mask only where it can act: off (the shipped default) it costs nothing a step
-        near = obstacle & (depth < self.near_m) if self.near_m > 0 and action[0] < CREEP_M_S else None
-        if near is not None and np.count_nonzero(near) >= self.pixels:
+        near = obstacle & (depth < self.near_m) if self.near_m > 0 and 0 <= action[0] < CREEP_M_S else None
+        if action[0] < 0:
+            command = self._reverse(action)
+        elif near is not None and np.count_nonzero(near) >= self.pixels:
             command = self._away(near)
         elif np.count_nonzero(ahead) < self.pixels:
             self.backing, self.away, self.turn = 0, 0.0, 0.0
@@ -162,13 +168,24 @@ class SafetyStop:
         left, right = np.count_nonzero(near[:, :half]), np.count_nonzero(near[:, half:])
         if min(left, right) >= self.pixels and self.horizon_s > 0 and self.backing < round(BACK_S / self.dt):
             x, y = self.points
-            if self._arc_hits(x, y, -BACK_M_S, 0.0, 3 * self.dt) < self.pixels:
+            if self._arc_hits(x, y, -BACK_M_S, 0.0, BACK_CHECK_S) < self.pixels:
                 self.backing += 1
                 return np.array([-BACK_M_S, 0.0], np.float32)
         if self.away == 0.0:
             self.away = -1.0 if left > right else 1.0
         self.turn = self.away  # the stop keeps turning this way while the way ahead is blocked
         return np.array([0.0, self.turn * self.w_max], np.float32)
+
+    def _reverse(self, action: np.ndarray) -> np.ndarray:
+        """A policy's own reverse (task.v_min < 0): it backs away from what is ahead, so the stop ahead does not
+        apply; it passes while the footprint's way back for BACK_CHECK_S is clear of the arc check's remembered points
+        (the camera does not look back), else becomes a turn in place at the policy's rate."""
+        self.backing, self.away, self.turn = 0, 0.0, 0.0
+        x, y = self.points
+        if self.horizon_s <= 0 or self._arc_hits(x, y, float(action[0]), float(action[1]), BACK_CHECK_S) < self.pixels:
+            return action
+        self.guarded += 1
+        return np.array([0.0, action[1]], np.float32)
 
     def _remember(self, obstacle: np.ndarray, depth: np.ndarray) -> None:
         """Keep this frame's near obstacle pixels as ground points (robot frame) beside those of the frames of the
