@@ -219,7 +219,8 @@ class TaskConfig:
         check(self.max_episode_steps >= 1, "max_episode_steps", f"must be >= 1, got {self.max_episode_steps}")
         check(0 < self.control_hz <= 100, "control_hz", f"must be in (0, 100], got {self.control_hz}")
         check(0 < self.v_max <= V_MAX, "v_max", f"must be in (0, {V_MAX}] m/s (the robot's range), got {self.v_max}")
-        check(-self.v_max <= self.v_min <= 0, "v_min", f"must be in [-v_max, 0] m/s (0: no reverse gear), got {self.v_min}")
+        check(-self.v_max <= self.v_min <= 0, "v_min",
+              f"must be in [-v_max, 0] m/s (0: no reverse gear), got {self.v_min}")
         check(0 < self.w_max <= W_MAX, "w_max", f"must be in (0, {W_MAX}] rad/s (the robot's range), got {self.w_max}")
         check(0 < self.depth_rule_fraction < 1, "depth_rule_fraction", "must be in (0, 1)")
 

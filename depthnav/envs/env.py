@@ -248,7 +248,7 @@ class DepthNavEnv(gym.Env):
         if self.normalized_actions:
             a = np.clip(np.asarray(action, np.float64), -1.0, 1.0)
             action = (self.task.v_min + (a[0] + 1) / 2 * (self.task.v_max - self.task.v_min), a[1] * self.task.w_max)
-        v = float(np.clip(action[0], -self.task.v_max, self.task.v_max))  # v < 0: a reverse gear or the stop's last resort
+        v = float(np.clip(action[0], -self.task.v_max, self.task.v_max))  # v < 0: reverse gear or last resort
         w = float(np.clip(action[1], -self.task.w_max, self.task.w_max))
         if self.task.action_latency_steps:
             (v, w), self.pending = self.pending.tolist(), np.array([v, w], np.float32)

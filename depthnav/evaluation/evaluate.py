@@ -98,8 +98,8 @@ STOOD_S = 10.0  # a failure "stood still" when the robot was held still this lon
 
 
 def failures(results: list[EpisodeResult]) -> dict[str, Any]:
-    """Where a policy fails, by situation: collisions driving, turning in place or reversing; for pointgoal also timeouts by
-    the shortest path left (stopped short of the goal, or trapped far from it) and success by the detour the
+    """Where a policy fails, by situation: collisions driving, turning in place or reversing; for pointgoal also
+    timeouts by the shortest path left (stopped short of the goal, or trapped far from it) and success by the detour the
     layout asks (shortest path over straight line from the spawn); and the failures in which the robot stood
     still for STOOD_S or more (a policy stuck on an unchanging frame)."""
     hits = [r for r in results if r.outcome == "collision" and r.last_command is not None]

@@ -9,8 +9,9 @@ Choices the paper leaves open, and why:
   entirely by the value loss at 3e-3. Gradient norms are clipped per network for the same reason.
 - The actor head's 4 outputs are the means and stds of two Gaussians over pre-squash values u.
   Actions are a = (v, w) = (v_min + (v_max - v_min) * (tanh(u_v) + 1) / 2, w_max * tanh(u_w)): always inside
-  the robot's ranges (v_min = 0 unless the task has a reverse gear), with log p(a) = log N(u) - sum log|da/du| (the change of variables). PPO's ratio
-  only needs log N(u) (the Jacobian cancels), but log_prob_action() returns the true density.
+  the robot's ranges (v_min = 0 unless the task has a reverse gear), with log p(a) = log N(u) - sum log|da/du|
+  (the change of variables). PPO's ratio only needs log N(u) (the Jacobian cancels), but log_prob_action()
+  returns the true density.
   The entropy bonus uses the Gaussian entropy of u (the squashed one has no closed form).
 - Evaluation uses the means: a = squash(mean).
 - An asymmetric critic (`ppo.critic: privileged`, Pinto et al. 2017) is the FC trunk on the teacher's

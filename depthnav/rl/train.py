@@ -110,8 +110,8 @@ class Trainer:
         if config.ppo.critic == "privileged":
             self.critic_shape = (probe.privileged_bounds()[0].size * config.observation.history,)
         probe.close()
-        self.policy = ActorCritic(config.network, self.obs_shape, config.task.v_max, config.task.w_max, self.critic_shape,
-                                  config.task.v_min)
+        task = config.task
+        self.policy = ActorCritic(config.network, self.obs_shape, task.v_max, task.w_max, self.critic_shape, task.v_min)
         self.policy.to(memory_format=torch.channels_last)  # max-pool and conv backward run ~2x faster so on CPU
         self.optimizer = make_optimizer(self.policy, config.ppo)
         self.workers = num_workers(config)

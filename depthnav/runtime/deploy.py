@@ -85,7 +85,8 @@ class Navigator:
         history = contract.get("history", {"frames": 1, "stride": 1})  # contracts before temporal context
         self.history = History(history["frames"], history["stride"])
         limits = contract["limits"]
-        self.low = np.array([limits.get("v_min", 0.0), -limits["w_max"]], np.float32)  # contracts before the reverse gear: 0
+        # contracts before the reverse gear have no v_min: forward only
+        self.low = np.array([limits.get("v_min", 0.0), -limits["w_max"]], np.float32)
         self.high = np.array([limits["v_max"], limits["w_max"]], np.float32)
         self.action_planes = bool(contract.get("action_planes", False))  # contracts before it: frames only
         self.turns = TurnMemory(tuple(contract.get("heading_memory_s", ())), contract["control_hz"])
