@@ -234,6 +234,22 @@ def test_pick_copies_the_best_on_validation_and_refuses_held_out_worlds(tmp_path
     assert rates["still"] == 0.0 and rates["fast"] > 0  # straight ahead at 0.22 m/s meets a wall within 4.4 m
     assert [e["outcome"] for e in r["candidates"][0]["per_episode"]] == ["collision"] * 2
     assert r["picked"] == str(paths[1]) and out.read_bytes() == paths[1].read_bytes()  # no success: fewest collisions
+    # run again with one more candidate (after an interruption, or adding students): finished reports stand, a
+    # copy of a finished file included
+    saved = tmp_path / "picked.pick-reports.json"
+    assert len(json.loads(saved.read_text())["reports"]) == 2
+    copy = tmp_path / "fast-again.pt"
+    copy.write_bytes(paths[0].read_bytes())
+    result = runner.invoke(app, [*args[:3], str(copy), *args[3:]])
+    assert result.exit_code == 0, result.output
+    again = json.loads(report.read_text())
+    assert [c["wall_s"] for c in again["candidates"][:2]] == [c["wall_s"] for c in r["candidates"]]  # reused
+    assert again["candidates"][2]["checkpoint"] == str(copy)  # the same bytes under another name: reused too
+    assert again["candidates"][2]["wall_s"] == r["candidates"][0]["wall_s"]
+    saved.write_text("{not json")
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2 and "pick-reports.json" in result.output and "Traceback" not in result.output
+    saved.unlink()
     for world in ("unseen", "procedural:test"):
         result = runner.invoke(app, ["pick", str(paths[0]), "--out", str(tmp_path / "x.pt"), "--world", world])
         assert result.exit_code == 2 and "held-out" in result.output and not (tmp_path / "x.pt").exists()

@@ -5,10 +5,13 @@ best (highest success, then fewest collisions, then the first given) is copied t
 worlds (`unseen`, `procedural:test`) are refused: a pick made on them would tune on the figures they report.
 With `safety.*` overrides every candidate drives behind that safety stop, and the copy carries it in its
 stored config (the weights and everything else unchanged), so eval and export of the picked file apply it.
+Every finished evaluation is kept beside the output (`OUT.pick-reports.json`, keyed by the file's sha256 and the
+episodes' settings): a pick run again after an interruption, or with more candidates, drives only what is new.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any, Callable
 
@@ -16,7 +19,7 @@ from ..config.strictyaml import apply_overrides, build, to_dict
 from ..config.schema import RunConfig
 from ..errors import ConfigError
 from ..rl import checkpoint as ckpt
-from ..files import atomic_write
+from ..files import atomic_write, write_json
 from ..rl.checkpoint import load_policy
 from ..rl.export import OnnxActor
 from ..config.world_names import check_world, is_held_out
@@ -30,6 +33,26 @@ def check_pick_world(world: str) -> None:
         raise ConfigError(f"--world {world}: held-out worlds are evaluated, never picked on; "
                           "use procedural:validation (or a training world)")
     check_world(world)
+
+
+def reports_path(out: Path) -> Path:
+    """Where a pick keeps its finished evaluations: beside its output."""
+    return out.with_name(f"{out.stem}.pick-reports.json")
+
+
+def _saved_reports(path: Path) -> list[dict[str, Any]]:
+    """The evaluations an earlier pick into the same output finished ([] if none)."""
+    if not path.exists():
+        return []
+    try:
+        saved = json.loads(path.read_text(encoding="utf-8"))["reports"]
+        if not all(isinstance(r["key"], dict) and isinstance(r["report"], dict) for r in saved):
+            raise TypeError("an entry without key and report")
+        return saved
+    except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError) as exc:
+        reason = str(exc).strip().splitlines()[0][:120] if str(exc).strip() else type(exc).__name__
+        raise ConfigError(f"{path}: not a pick's saved reports ({reason}); remove it to drive every candidate again"
+                          ) from None
 
 
 def with_safety(config: RunConfig, overrides: list[str]) -> RunConfig:
@@ -54,10 +77,17 @@ def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: in
     loaded = []  # every file and override checked before any episode runs
     for path in checkpoints:
         policy, config, _ = load_policy(path)
-        loaded.append((path, policy, with_safety(config, list(overrides))))
+        loaded.append((path, policy, with_safety(config, list(overrides)), ckpt.sha256(path)))
+    saved_path = reports_path(out)
+    saved = _saved_reports(saved_path)
 
     def run(i: int, first_seed: int, n: int) -> dict[str, Any]:
-        path, policy, config = loaded[i]
+        path, policy, config, sha = loaded[i]
+        key = {"sha256": sha, "world": world, "seed": first_seed, "episodes": n, "sim": sim,
+               "time_limit_s": time_limit_s, "overrides": list(overrides)}
+        for entry in saved:
+            if entry["key"] == key:  # the same file on the same episodes: its report stands
+                return {**entry["report"], "checkpoint": str(path)}
         if progress:
             progress(path)
         spec = eval_spec(config, world, time_limit_s, sim)
@@ -65,7 +95,10 @@ def pick(checkpoints: list[Path], out: Path, world: str, episodes: int, seed: in
         results, timing = evaluate(spec, controller_for(OnnxActor(policy), config), n, first_seed, workers=workers)
         report = summarize(results, {"checkpoint": str(path), "world": world, "seed": first_seed, "sim": sim,
                                      "overrides": list(overrides), **timing})
-        return {**report, "per_episode": results_json(results)}  # every episode, as eval --json writes them
+        report = {**report, "per_episode": results_json(results)}  # every episode, as eval --json writes them
+        saved.append({"key": key, "report": report})
+        write_json(saved_path, {"reports": saved})
+        return report
 
     def ranked(reports: list[dict[str, Any]], among: list[int]) -> list[int]:
         """Candidates `among` (reports[k] is among[k]'s), best first: success, then fewest collisions, then order."""
