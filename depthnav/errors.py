@@ -13,6 +13,12 @@ def not_a_file(path: Path, expected: str) -> str | None:
     return f"{path}: no such file (expected {expected})"
 
 
+def first_line(exc: BaseException) -> str:
+    """An exception's message cut to its first line for a one-line error (its type's name if it has none)."""
+    text = str(exc).strip()
+    return text.splitlines()[0] if text else type(exc).__name__
+
+
 class DepthnavError(Exception):
     """Base class: a problem the user can fix, reported as one line (exit code 2 in the CLI)."""
 

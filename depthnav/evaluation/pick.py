@@ -17,7 +17,7 @@ from typing import Any, Callable
 
 from ..config.strictyaml import apply_overrides, build, to_dict
 from ..config.schema import RunConfig
-from ..errors import ConfigError
+from ..errors import ConfigError, first_line
 from ..rl import checkpoint as ckpt
 from ..files import atomic_write, write_json
 from ..rl.checkpoint import load_policy
@@ -50,7 +50,7 @@ def _saved_reports(path: Path) -> list[dict[str, Any]]:
             raise TypeError("an entry without key and report")
         return saved
     except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError) as exc:
-        reason = str(exc).strip().splitlines()[0][:120] if str(exc).strip() else type(exc).__name__
+        reason = first_line(exc)[:120]
         raise ConfigError(f"{path}: not a pick's saved reports ({reason}); remove it to drive every candidate again"
                           ) from None
 

@@ -20,7 +20,7 @@ import torch
 
 from .. import __version__
 from ..config.schema import RunConfig
-from ..errors import CheckpointError, ConfigError, RunDirError, not_a_file
+from ..errors import CheckpointError, ConfigError, RunDirError, first_line, not_a_file
 from ..files import atomic_write
 from .policy import ActorCritic
 from ..config.strictyaml import build, to_dict
@@ -86,7 +86,7 @@ def load(path: Path) -> dict[str, Any]:
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many types for truncated or foreign files
-        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        reason = first_line(exc)
         raise CheckpointError(f"{path}: not a readable checkpoint (truncated or foreign file: {reason[:120]})") from None
     if not isinstance(data, dict) or data.get("schema") != SCHEMA:
         raise CheckpointError(f"{path}: not a depthnav checkpoint (no '{SCHEMA}' schema)")

@@ -38,7 +38,7 @@ from ..envs.episodes import controller_for, eval_spec, evaluate, safety_stop
 from ..envs.pointgoal import goal_bounds
 from ..envs.spec import EnvSpec
 from ..envs.workers import map_in_workers
-from ..errors import CheckpointError, RunDirError
+from ..errors import CheckpointError, RunDirError, first_line
 from ..files import atomic_write, write_json, write_text
 from . import checkpoint as ckpt
 from .curves import distill_curve
@@ -335,7 +335,7 @@ def _load_round(run_dir: Path, rnd: int) -> tuple[np.ndarray, np.ndarray]:
         with np.load(path, allow_pickle=False) as data:
             return data["obs"], data["actions"]
     except Exception as exc:  # noqa: BLE001 - missing, truncated or foreign: one line
-        reason = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        reason = first_line(exc)
         raise RunDirError(f"{path}: round {rnd}'s DAgger data is unreadable ({reason[:120]}); "
                           "start over with depthnav distill --force") from None
 
