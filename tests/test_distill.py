@@ -349,6 +349,34 @@ def test_collection_behind_the_stop_drives_the_students_steps_through_it(tmp_pat
         DistillConfig(teacher=str(teacher_path), collect_behind_stop=True)
 
 
+def test_drive_clean_drives_on_evaluations_frames_and_stores_them_with_the_training_noise(tmp_path):
+    """drive_clean: the collection env's frames (what the student, its stop and its goal map act on) are as smooth as
+    with the pipeline's noise off, and the frames stored for the fit are as rough as without drive_clean."""
+    from depthnav.config.schema import PreprocessConfig
+    from depthnav.rl.distill import _collect, _env, _load_teacher, _teacher
+
+    teacher_path = save_policy(tmp_path / "teacher.pt", "ranges")
+    base = DistillConfig(teacher=str(teacher_path), worlds=("maze",), sim="fast", network=NetworkConfig(fc1=32, fc2=32))
+    student = ActorCritic(base.network, (1, 27, 64), base.task.v_max, base.task.w_max)
+    state = {"shape": (1, 27, 64), "weights": student.state_dict()}
+    payload = _load_teacher(base)
+
+    def roughness(frames: np.ndarray) -> float:  # the pixel noise: mean step between neighbouring columns
+        return float(np.mean(np.abs(np.diff(frames.astype(np.float32), axis=-1))))
+
+    noiseless = replace(base, preprocess=PreprocessConfig(noise=False))
+    stored = {name: _collect((config, payload, state, 0.5, 7, 80))[0]
+              for name, config in (("noisy", base), ("clean", replace(base, drive_clean=True)), ("none", noiseless))}
+    assert roughness(stored["clean"]) == pytest.approx(roughness(stored["noisy"]), rel=0.15)
+    assert roughness(stored["clean"]) > 3 * roughness(stored["none"])
+    driven = {}
+    for name, config in (("noisy", base), ("clean", replace(base, drive_clean=True))):
+        env = _env(config, "maze", _teacher(config, payload), train=True)
+        driven[name] = roughness(env.reset(seed=3)[0])
+        env.close()
+    assert driven["clean"] < driven["noisy"] / 3
+
+
 def test_a_student_drives_its_teachers_reverse_gear(tmp_path):
     """A teacher with a reverse gear (task.v_min < 0) labels reverses: its student's actions span the same range,
     whatever the student's file says, and the stored config carries it to eval and export."""

@@ -69,6 +69,10 @@ class DistillConfig:
     # the student's own steps in collection go through that stop too, so the rounds visit the states the student
     # meets where it is deployed (behind the stop, e.g. its turns in place beside walls); labels stay the teacher's
     collect_behind_stop: bool = False
+    # the student, its stop and its goal map drive collection on the frames evaluation gives them, without the
+    # pipeline's training noise (preprocess.noise), which goes onto the frames stored for the fit instead: the rounds
+    # then visit the states the deployed student meets (on noisy frames its stop fires on noise, its map fills with it)
+    drive_clean: bool = False
 
     def __post_init__(self) -> None:
         check(self.rounds >= 1, "rounds", f"must be >= 1, got {self.rounds}")

@@ -35,11 +35,13 @@ from ..config.schema import ObservationConfig, RunConfig, TaskConfig
 from ..config.strictyaml import build, load_yaml, to_dict
 from ..envs.baselines import GoalFieldExpert
 from ..envs.episodes import controller_for, eval_spec, evaluate, safety_stop
+from ..envs.env import pipeline_params
 from ..envs.pointgoal import goal_bounds
 from ..envs.spec import EnvSpec
 from ..envs.workers import map_in_workers
 from ..errors import CheckpointError, RunDirError, first_line
 from ..files import atomic_write, write_json, write_text
+from ..runtime.preprocess import add_noise_to_output
 from . import checkpoint as ckpt
 from .curves import distill_curve
 from .export import OnnxActor
@@ -139,6 +141,10 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
     obs_out = np.zeros((frames, *student.input_shape), np.float16)
     act_out = np.zeros((frames, 2), np.float32)
     stats = {"episodes": 0, "collisions": 0, "teacher_steps": 0}
+    # drive_clean: the fit's frames get the noise the env left out, from a stream of their own
+    noise = pipeline_params(config.camera, config.preprocess) if config.drive_clean and config.preprocess.noise else None
+    noise_rng = np.random.default_rng([seed, 1])
+    frame_planes = teacher.observation.history
     n, episode = 0, 0
     while n < frames:
         env = envs[episode % len(envs)]
@@ -153,6 +159,8 @@ def _collect(args: tuple) -> tuple[np.ndarray, np.ndarray, dict]:
             if stop:  # every step, so its memory of recent frames is whole
                 mine = stop.command(obs[0], mine)
             obs_out[n], act_out[n] = obs, label
+            if noise is not None:
+                obs_out[n, :frame_planes] = add_noise_to_output(obs[:frame_planes], noise, noise_rng)
             n += 1
             use_teacher = rng.random() < beta
             stats["teacher_steps"] += int(use_teacher)
@@ -179,7 +187,8 @@ def _env(config: DistillConfig, world: str, teacher, train: bool):
     for a policy teacher also keeps the teacher's (privileged_obs) with the teacher's range sensor and temporal
     context."""
     task = replace(config.task, max_episode_steps=config.episode_steps)
-    return EnvSpec(world, config.camera, config.preprocess, task, train=train,
+    preprocess = replace(config.preprocess, noise=False) if config.drive_clean else config.preprocess
+    return EnvSpec(world, config.camera, preprocess, task, train=train,
                    observation=replace(teacher.observation, kind="depth", action_planes=config.action_planes),
                    generator=config.generator, sim=config.sim,
                    privileged=teacher.privileged).make()

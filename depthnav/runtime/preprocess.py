@@ -117,6 +117,15 @@ def normalize(gray: np.ndarray, mean: float, std: float) -> np.ndarray:
     return ((gray / 255.0 - mean) / std).astype(np.float32)
 
 
+def add_noise_to_output(frames: np.ndarray, params: PipelineParams, rng: np.random.Generator) -> np.ndarray:
+    """The training noise on frames the pipeline gave without it (its output, normalized or gray): the same
+    draw as the noise step, which comes just before normalizing."""
+    if not params.normalize:
+        return add_noise(frames, params.noise_std, rng)
+    gray = (frames * np.float32(params.std) + np.float32(params.mean)) * np.float32(255.0)
+    return normalize(add_noise(gray, params.noise_std, rng), params.mean, params.std)
+
+
 class Pipeline:
     """The composed pipeline. `train=True` adds the noise step when it is switched on."""
 
