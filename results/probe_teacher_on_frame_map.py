@@ -1,20 +1,27 @@
 """How far the pointgoal student's map limits it: the shipped pointgoal teacher driving goal-validation with its goal
 input and map sectors from the goal map of the depth frames (what its student reads, and what its labels in
 collection read), against its own range-ray map. The same 200 episodes as its eval (seed 60, fast, 180 s, no stop).
+`--perfect`: the frames without the D455's artefacts (no noise, no holes), so what is left is the map's own rule.
 
-    python results/probe_teacher_on_frame_map.py   # writes results/probe_teacher_on_frame_map.json
+    python results/probe_teacher_on_frame_map.py [--perfect]   # writes results/probe_teacher_on_frame_map[_perfect].json
 """
 import json
+import sys
 from dataclasses import replace
 
 import numpy as np
 
 from depthnav.config.distill import load_distill_config
+from depthnav.config.schema import ArtefactConfig
 from depthnav.envs.episodes import evaluate
 from depthnav.envs.spec import EnvSpec
 from depthnav.rl.distill import _load_teacher, _teacher
 
+PERFECT = "--perfect" in sys.argv
 CONFIG = load_distill_config("curricula/student-pointgoal.yaml", [])
+if PERFECT:
+    CONFIG = replace(CONFIG, camera=replace(CONFIG.camera, artefacts=ArtefactConfig(
+        range_holes=False, edge_dropout=False, surface_holes=False, noise=False)))
 
 
 class TeacherOnFrameMap:
@@ -45,5 +52,5 @@ if __name__ == "__main__":
               "spl": float(np.mean([r.spl for r in results])),
               "per_episode": [{"seed": r.seed, "outcome": r.outcome} for r in results]}
     print({k: v for k, v in report.items() if k != "per_episode"})
-    with open("results/probe_teacher_on_frame_map.json", "w") as f:
+    with open(f"results/probe_teacher_on_frame_map{'_perfect' if PERFECT else ''}.json", "w") as f:
         json.dump(report, f, indent=1)
