@@ -38,13 +38,18 @@ class TeacherOnFrameMap:
         return self.teacher.act(env)
 
 
-if __name__ == "__main__":
-    controller = TeacherOnFrameMap()
+def spec_on_frame_map(controller: TeacherOnFrameMap) -> EnvSpec:
+    """Goal-validation episodes of 180 s on the fast backend, the depth env (its map from the frames) that keeps
+    the teacher's privileged observation."""
     observation = replace(controller.teacher.observation, kind="depth", action_planes=CONFIG.action_planes)
     task = replace(CONFIG.task, max_episode_steps=int(round(180 * CONFIG.task.control_hz)))
-    spec = EnvSpec("procedural:goal-validation", CONFIG.camera, CONFIG.preprocess, task, train=False,
+    return EnvSpec("procedural:goal-validation", CONFIG.camera, CONFIG.preprocess, task, train=False,
                    observation=observation, sim="fast", privileged=True)
-    results, _ = evaluate(spec, controller, 200, seed=60, workers=2)
+
+
+if __name__ == "__main__":
+    controller = TeacherOnFrameMap()
+    results, _ = evaluate(spec_on_frame_map(controller), controller, 200, seed=60, workers=2)
     outcomes = [r.outcome for r in results]
     report = {"episodes": len(results), "success_rate": outcomes.count("success") / len(results),
               "collision_rate": outcomes.count("collision") / len(results),
