@@ -13,10 +13,11 @@ def not_a_file(path: Path, expected: str) -> str | None:
     return f"{path}: no such file (expected {expected})"
 
 
-def first_line(exc: BaseException) -> str:
-    """An exception's message cut to its first line for a one-line error (its type's name if it has none)."""
+def first_line(exc: BaseException, limit: int = 120) -> str:
+    """An exception's message cut to its first line (and `limit` characters) for a one-line error (its type's name
+    if it has none)."""
     text = str(exc).strip()
-    return text.splitlines()[0] if text else type(exc).__name__
+    return (text.splitlines()[0] if text else type(exc).__name__)[:limit]
 
 
 class DepthnavError(Exception):

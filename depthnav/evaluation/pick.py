@@ -50,7 +50,7 @@ def _saved_reports(path: Path) -> list[dict[str, Any]]:
             raise TypeError("an entry without key and report")
         return saved
     except (OSError, UnicodeDecodeError, ValueError, KeyError, TypeError) as exc:
-        reason = first_line(exc)[:120]
+        reason = first_line(exc)
         raise ConfigError(f"{path}: not a pick's saved reports ({reason}); remove it to drive every candidate again"
                           ) from None
 

@@ -86,8 +86,8 @@ def load(path: Path) -> dict[str, Any]:
     try:
         data = torch.load(path, map_location="cpu", weights_only=True)
     except Exception as exc:  # torch raises many types for truncated or foreign files
-        reason = first_line(exc)
-        raise CheckpointError(f"{path}: not a readable checkpoint (truncated or foreign file: {reason[:120]})") from None
+        raise CheckpointError(f"{path}: not a readable checkpoint (truncated or foreign file: {first_line(exc)})"
+                              ) from None
     if not isinstance(data, dict) or data.get("schema") != SCHEMA:
         raise CheckpointError(f"{path}: not a depthnav checkpoint (no '{SCHEMA}' schema)")
     if data.get("version") != VERSION:

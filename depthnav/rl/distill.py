@@ -344,8 +344,7 @@ def _load_round(run_dir: Path, rnd: int) -> tuple[np.ndarray, np.ndarray]:
         with np.load(path, allow_pickle=False) as data:
             return data["obs"], data["actions"]
     except Exception as exc:  # noqa: BLE001 - missing, truncated or foreign: one line
-        reason = first_line(exc)
-        raise RunDirError(f"{path}: round {rnd}'s DAgger data is unreadable ({reason[:120]}); "
+        raise RunDirError(f"{path}: round {rnd}'s DAgger data is unreadable ({first_line(exc)}); "
                           "start over with depthnav distill --force") from None
 
 
