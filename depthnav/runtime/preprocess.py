@@ -117,13 +117,16 @@ def normalize(gray: np.ndarray, mean: float, std: float) -> np.ndarray:
     return ((gray / 255.0 - mean) / std).astype(np.float32)
 
 
+def output_to_gray(frames: np.ndarray, params: PipelineParams) -> np.ndarray:
+    """The pipeline's output (normalized or not, as it left it) back on the 0-255 scale."""
+    return (frames * params.std + params.mean) * 255 if params.normalize else frames
+
+
 def add_noise_to_output(frames: np.ndarray, params: PipelineParams, rng: np.random.Generator) -> np.ndarray:
-    """The training noise on frames the pipeline gave without it (its output, normalized or gray): the same
-    draw as the noise step, which comes just before normalizing."""
-    if not params.normalize:
-        return add_noise(frames, params.noise_std, rng)
-    gray = (frames * np.float32(params.std) + np.float32(params.mean)) * np.float32(255.0)
-    return normalize(add_noise(gray, params.noise_std, rng), params.mean, params.std)
+    """The training noise on frames the pipeline gave without it: the same draw as the noise step, which comes
+    just before normalizing."""
+    noisy = add_noise(output_to_gray(frames, params), params.noise_std, rng)
+    return normalize(noisy, params.mean, params.std) if params.normalize else noisy
 
 
 class Pipeline:

@@ -38,7 +38,7 @@ import math
 
 import numpy as np
 
-from .preprocess import PipelineParams, gray_to_depth
+from .preprocess import PipelineParams, gray_to_depth, output_to_gray
 
 SECTORS = 7  # column sectors of the image; the middle three are "ahead"
 FLOOR_FRACTION = 0.85  # nearer than this share of the floor's depth at its row: an obstacle, not the floor
@@ -88,8 +88,7 @@ def ground_factors(params: PipelineParams, camera_rows: int, camera_cols: int, h
 
 def frame_depth(frame: np.ndarray, params: PipelineParams) -> np.ndarray:
     """Metres back from a preprocessed frame (normalized or not, as the pipeline left it); 0 stays 0."""
-    gray = (frame * params.std + params.mean) * 255 if params.normalize else frame
-    return gray_to_depth(gray, params.gray_max_m, params.encoding, params.near_m)
+    return gray_to_depth(output_to_gray(frame, params), params.gray_max_m, params.encoding, params.near_m)
 
 
 def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, control_hz: float,
