@@ -2,14 +2,14 @@
 input and map sectors from the goal map of the depth frames (what its student reads, and what its labels in
 collection read), against its own range-ray map. The same 200 episodes as its eval (seed 60, fast, 180 s, no stop).
 `--perfect`: the frames without the D455's artefacts (no noise, no holes), so what is left is the map's own rule.
-PROBE_BETWEEN=1 in the environment (the eval workers inherit it): the map ignores every frame pixel whose depth lies
-strictly between its two neighbours' (left and right, or above and below) with a step of more than 10% on each side,
-a resized pixel that mixes an obstacle's edge with what is behind it (a probe of the phantoms, not the shipped rule).
+`--mixed-step S`: the map ignores mixed pixels (observation.goal_map_mixed_step S: a frame pixel whose depth lies
+strictly between its two neighbours', left and right or above and below, with a step of more than S on each side,
+a resized pixel that mixes an obstacle's edge with what is behind it); results/..._between.json is S = 0.1.
 
-    python results/probe_teacher_on_frame_map.py [--perfect]   # writes results/probe_teacher_on_frame_map[_perfect][_between].json
+    python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
+    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>].json
 """
 import json
-import os
 import sys
 from dataclasses import replace
 
@@ -20,31 +20,8 @@ from depthnav.config.schema import ArtefactConfig
 from depthnav.envs.episodes import evaluate
 from depthnav.envs.spec import EnvSpec
 from depthnav.rl.distill import _load_teacher, _teacher
-from depthnav.runtime import goalmap
 
-BETWEEN = os.environ.get("PROBE_BETWEEN") == "1"
-
-
-def _between(depth: np.ndarray, axis: int, step: float = 0.1) -> np.ndarray:
-    """Pixels strictly between their two neighbours along axis, with a relative step over `step` on each side."""
-    d = np.moveaxis(depth, axis, -1)
-    mid, lo, hi = d[..., 1:-1], d[..., :-2], d[..., 2:]
-    up = (mid > lo * (1 + step)) & (hi > mid * (1 + step))
-    down = (mid < lo / (1 + step)) & (hi < mid / (1 + step))
-    out = np.zeros(d.shape, bool)
-    out[..., 1:-1] = (up | down) & (lo > 0) & (hi > 0)
-    return np.moveaxis(out, -1, axis)
-
-
-if BETWEEN:
-    _frame_rays = goalmap.frame_rays
-
-    def _rays_without_mixed_pixels(depth, *args):
-        mixed = _between(depth, 0) | _between(depth, 1)
-        return _frame_rays(np.where(mixed, 0.0, depth), *args)
-
-    goalmap.frame_rays = _rays_without_mixed_pixels
-
+MIXED_STEP = float(sys.argv[sys.argv.index("--mixed-step") + 1]) if "--mixed-step" in sys.argv else 0.0
 PERFECT = "--perfect" in sys.argv
 CONFIG = load_distill_config("curricula/student-pointgoal.yaml", [])
 if PERFECT:
@@ -69,7 +46,8 @@ class TeacherOnFrameMap:
 def spec_on_frame_map(controller: TeacherOnFrameMap) -> EnvSpec:
     """Goal-validation episodes of 180 s on the fast backend, the depth env (its map from the frames) that keeps
     the teacher's privileged observation."""
-    observation = replace(controller.teacher.observation, kind="depth", action_planes=CONFIG.action_planes)
+    observation = replace(controller.teacher.observation, kind="depth", action_planes=CONFIG.action_planes,
+                          goal_map_mixed_step=MIXED_STEP)
     task = replace(CONFIG.task, max_episode_steps=int(round(180 * CONFIG.task.control_hz)))
     return EnvSpec("procedural:goal-validation", CONFIG.camera, CONFIG.preprocess, task, train=False,
                    observation=observation, sim="fast", privileged=True)
@@ -85,6 +63,7 @@ if __name__ == "__main__":
               "spl": float(np.mean([r.spl for r in results])),
               "per_episode": [{"seed": r.seed, "outcome": r.outcome} for r in results]}
     print({k: v for k, v in report.items() if k != "per_episode"})
-    name = f"probe_teacher_on_frame_map{'_perfect' if PERFECT else ''}{'_between' if BETWEEN else ''}"
+    mixed = "" if not MIXED_STEP else "_between" if MIXED_STEP == 0.1 else f"_mixed{MIXED_STEP:g}"
+    name = f"probe_teacher_on_frame_map{'_perfect' if PERFECT else ''}{mixed}"
     with open(f"results/{name}.json", "w") as f:
         json.dump(report, f, indent=1)

@@ -73,6 +73,9 @@ class DistillConfig:
     # pipeline's training noise (preprocess.noise), which goes onto the frames stored for the fit instead: the rounds
     # then visit the states the deployed student meets (on noisy frames its stop fires on noise, its map fills with it)
     drive_clean: bool = False
+    # the student's goal map from its frames ignores mixed pixels (observation.goal_map_mixed_step; the teacher's
+    # map is from its range rays): in collection, where the teacher's labels read that map too, and on the robot
+    goal_map_mixed_step: float = 0.0
 
     def __post_init__(self) -> None:
         check(self.rounds >= 1, "rounds", f"must be >= 1, got {self.rounds}")
@@ -104,7 +107,8 @@ class DistillConfig:
         stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
                             generator=self.generator)
         shared = {k: getattr(teacher_obs, k) for k in STUDENT_SHARES}
-        observation = ObservationConfig(action_planes=self.action_planes, **shared)
+        observation = ObservationConfig(action_planes=self.action_planes, goal_map_mixed_step=self.goal_map_mixed_step,
+                                        **shared)
         return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera, observation=observation,
                          preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps),
                          safety=self.safety)

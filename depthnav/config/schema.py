@@ -266,6 +266,10 @@ class ObservationConfig:
     # counter-clockwise) the nearest obstacle on that map within 1.5 m as 1 - distance / 1.5: what it has seen
     # beside and behind it, out of the camera's view; 0 sectors: none
     goal_map_sectors: int = 0
+    # a depth env's map from the frames ignores mixed pixels (goalmap.mixed_pixels): depths strictly between both
+    # neighbours' with a step over this fraction on each side, a resized pixel mixing an obstacle's edge with what
+    # is behind it (they filled the frames' map with phantom obstacles); 0: off
+    goal_map_mixed_step: float = 0.0
 
     def __post_init__(self) -> None:
         check(0 <= self.goal_map_lookahead_m <= 5, "goal_map_lookahead_m",
@@ -274,6 +278,8 @@ class ObservationConfig:
         check(0 <= self.goal_map_sectors <= 16, "goal_map_sectors", f"must be in [0, 16], got {self.goal_map_sectors}")
         check(self.goal_map_sectors == 0 or self.goal_map_lookahead_m > 0, "goal_map_sectors",
               "reads the goal map: it needs goal_map_lookahead_m > 0")
+        check(0 <= self.goal_map_mixed_step <= 1, "goal_map_mixed_step",
+              f"must be in [0, 1] (a fraction; 0: off), got {self.goal_map_mixed_step}")
         check(1 <= self.goal_map_replan_steps <= 50, "goal_map_replan_steps",
               f"must be in [1, 50] steps, got {self.goal_map_replan_steps}")
         check(1 <= self.goal_range_m <= 100, "goal_range_m", f"must be in [1, 100] m, got {self.goal_range_m}")

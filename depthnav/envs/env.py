@@ -107,7 +107,8 @@ class DepthNavEnv(gym.Env):
         self.pipeline = Pipeline(pipeline_params(self.camera_config, self.preprocess_config))
         self.range_sensor = RangeSensor(self.observation, self.camera_config)
         if self.goal_map and self.observation.kind == "depth":  # the map from the frames, as on the robot
-            self.frame_mapper = FrameMapper(self.goal_map, self.pipeline.params, contract_camera(self.camera_config))
+            self.frame_mapper = FrameMapper(self.goal_map, self.pipeline.params, contract_camera(self.camera_config),
+                                            self.observation.goal_map_mixed_step)
         obs_cfg = self.observation
         self.history = History(obs_cfg.history, obs_cfg.history_stride)
         # privileged=True (distillation) keeps the teacher's stacked observation beside a depth env's own

@@ -172,6 +172,8 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "goal_map": None if not config.observation.goal_map_lookahead_m else {
             "lookahead_m": config.observation.goal_map_lookahead_m, "reach_m": config.observation.goal_map_reach_m,
             "replan_steps": config.observation.goal_map_replan_steps, "frame": "odometry: x, y metres, yaw radians",
+            # frame pixels ignored as mixed (goalmap.mixed_pixels): this step on each side; 0: none
+            "mixed_step": config.observation.goal_map_mixed_step,
             # then one plane per sector round the robot (after the trail's): its nearest obstacle on the map
             "sectors": config.observation.goal_map_sectors},
         # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off. The arc

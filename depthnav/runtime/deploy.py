@@ -95,7 +95,8 @@ class Navigator:
         self.trail = Trail(trail["sectors"], trail["radius_m"], trail["spacing_m"]) if trail else None
         goal_map = contract.get("goal_map")  # pointgoal memory: the goal's planes point down the way on a map
         self.mapper = FrameMapper(GoalMap(goal_map["lookahead_m"], reach_m=goal_map["reach_m"],
-                                          replan_steps=goal_map["replan_steps"]), q, contract["camera"]) if goal_map else None
+                                          replan_steps=goal_map["replan_steps"]), q, contract["camera"],
+                                  goal_map.get("mixed_step", 0.0)) if goal_map else None  # contracts before it: 0
         self.map_sectors = (goal_map or {}).get("sectors", 0)  # the map's obstacles round the robot, as planes
         self.mapped = False  # the map starts at the run's first pose
         self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start

@@ -209,13 +209,30 @@ class GoalMap:
         return cost.astype(np.float64)
 
 
+def mixed_pixels(depth: np.ndarray, step: float) -> np.ndarray:
+    """Pixels whose depth lies strictly between their two neighbours', left-right or above-below, more than `step`
+    (a fraction) from each: a resized pixel that mixes an obstacle's edge with what lies behind it, and reads as an
+    obstacle where there is none."""
+    out = np.zeros(depth.shape, bool)
+    for axis in (0, 1):
+        d = np.moveaxis(depth, axis, -1)
+        mid, lo, hi = d[..., 1:-1], d[..., :-2], d[..., 2:]
+        rising = (mid > lo * (1 + step)) & (hi > mid * (1 + step))
+        falling = (mid < lo / (1 + step)) & (hi < mid / (1 + step))
+        np.moveaxis(out, axis, -1)[..., 1:-1] |= (rising | falling) & (lo > 0) & (hi > 0)
+    return out
+
+
 def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, np.ndarray], reach_m: float,
-               obstacle_fraction: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+               obstacle_fraction: float, mixed_step: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One ray per column of a frame's planar depth (metres, 0 = no data): its bearing, the floor seen free out to
     the nearest obstacle pixel (or the farthest floor pixel, capped at reach_m), and whether it ends on an obstacle.
     A pixel is an obstacle when it reads nearer than obstacle_fraction of the flat floor at its row (runtime/safety's
-    rule, so low bricks count); `ground`: safety.ground_factors, the pixel's forward and left per metre of depth."""
+    rule, so low bricks count); `ground`: safety.ground_factors, the pixel's forward and left per metre of depth.
+    mixed_step > 0: mixed_pixels(depth, mixed_step) count as no data (they filled the map with phantom obstacles)."""
     forward_f, left_f = ground
+    if mixed_step > 0:
+        depth = np.where(mixed_pixels(depth, mixed_step), 0.0, depth)
     valid = depth > 0
     obstacle = valid & (depth < obstacle_fraction * floor)
     dist = depth * np.hypot(forward_f, left_f)  # ground distance from the camera
@@ -233,17 +250,18 @@ def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, n
 class FrameMapper:
     """A GoalMap fed with preprocessed frames: the camera's geometry for frame_rays, and where the camera sits."""
 
-    def __init__(self, goal_map: GoalMap, params, camera: dict):
+    def __init__(self, goal_map: GoalMap, params, camera: dict, mixed_step: float = 0.0):
         from .safety import FLOOR_FRACTION, floor_depth, frame_depth, ground_factors
 
         rows, cols = camera["height"], camera["width"]
         self.map, self.params, self.frame_depth = goal_map, params, frame_depth
         self.floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
         self.ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
-        self.mount_forward_m, self.fraction = camera["mount_forward_m"], FLOOR_FRACTION
+        self.mount_forward_m, self.fraction, self.mixed_step = camera["mount_forward_m"], FLOOR_FRACTION, mixed_step
 
     def update(self, frame: np.ndarray, x: float, y: float, yaw: float) -> None:
         """Add the newest preprocessed frame seen from odometry pose (x, y, yaw)."""
         depth = self.frame_depth(frame, self.params)
-        bearings, free, hit = frame_rays(depth, self.floor, self.ground, self.map.reach_m, self.fraction)
+        bearings, free, hit = frame_rays(depth, self.floor, self.ground, self.map.reach_m, self.fraction,
+                                         self.mixed_step)
         self.map.add_view(x, y, yaw, self.mount_forward_m, bearings, free, hit)
