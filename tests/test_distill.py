@@ -302,24 +302,28 @@ def test_keyframe_weighting_moves_the_fit_towards_the_rare_frames_where_the_teac
 def test_a_pointgoal_students_stored_config_keeps_the_teachers_goal_and_memory():
     """What the student's checkpoint says it sees (its validation and eval build their env from it) is what the
     collection env gave it: the goal encoding, the trail and the goal map with its sectors."""
-    from dataclasses import replace
 
     from depthnav.config.distill import DistillConfig
     from depthnav.config.schema import ObservationConfig, TaskConfig
     from depthnav.envs.spec import EnvSpec
 
+    from types import SimpleNamespace
+
+    from depthnav.rl.distill import _env
+
     teacher_obs = ObservationConfig(kind="ranges", range_encoding="inverse_depth", goal_range_m=12.0, trail_sectors=4,
                                     goal_map_lookahead_m=1.5, goal_map_sectors=8)
     task = TaskConfig(kind="pointgoal")
-    config = DistillConfig(teacher="x.pt", task=task, action_planes=True, worlds=("unseen",))
+    config = DistillConfig(teacher="x.pt", task=task, action_planes=True, worlds=("unseen",), sim="fast",
+                           goal_map_mixed_step=0.1)
     stored = config.student_run_config(teacher_obs).observation
-    assert stored.kind == "depth" and stored.action_planes
+    assert stored.kind == "depth" and stored.action_planes and stored.goal_map_mixed_step == 0.1
     for key in ("goal_range_m", "trail_sectors", "goal_map_lookahead_m", "goal_map_sectors"):
         assert getattr(stored, key) == getattr(teacher_obs, key), key
-    collected = EnvSpec("unseen", task=task, observation=replace(teacher_obs, kind="depth", action_planes=True),
-                        sim="fast").make()
+    collected = _env(config, "unseen", SimpleNamespace(observation=teacher_obs, privileged=True), train=False)
     evaluated = EnvSpec("unseen", task=task, observation=stored, sim="fast").make()
     assert collected.observation_space.shape == evaluated.observation_space.shape == (1 + 2 + 3 + 4 + 8, 27, 64)
+    assert collected.frame_mapper.mixed_step == evaluated.frame_mapper.mixed_step == 0.1  # the map the labels read
     collected.close()
     evaluated.close()
 

@@ -94,10 +94,35 @@ def test_walled_in_by_the_map_it_forgets_and_heads_for_the_goal():
     assert not m.occupied.any()
 
 
+def test_a_mixed_pixel_at_an_obstacles_edge_is_no_obstacle_and_the_obstacle_stays():
+    """A box's edge resized into the floor behind it gives a column of pixels between the two depths, which the
+    0.85-of-floor rule calls an obstacle (a phantom the map keeps); mixed_step drops them, not the box."""
+    from depthnav.config.schema import CameraConfig, PreprocessConfig
+    from depthnav.envs.env import pipeline_params
+    from depthnav.runtime.goalmap import FrameMapper, frame_rays, mixed_pixels
+    from depthnav.sim.camera import contract_camera
+
+    camera = CameraConfig()
+    mapper = FrameMapper(GoalMap(), pipeline_params(camera, PreprocessConfig()), contract_camera(camera))
+    floor = mapper.floor[:, 0]
+    depth = np.tile(np.where(np.isfinite(floor), floor, 0.0)[:, None], (1, 64))  # the flat floor, nothing above it
+    box = floor > 1.0  # rows where a box 1 m ahead hides the floor
+    depth[box, 20:30] = 1.0
+    depth[box, 30] = np.sqrt(floor[box] * 1.0)  # the edge column: between the box and the floor behind it
+    mixed = mixed_pixels(depth, 0.1)
+    assert mixed[box, 30].sum() >= 3 and not mixed[box, 20:30].any()
+    rays = {step: frame_rays(depth, mapper.floor, mapper.ground, 3.0, mapper.fraction, step) for step in (0.0, 0.1)}
+    _, free, hit = rays[0.0]
+    assert hit[30] and free[30] < 1.5  # the phantom: an obstacle ~1.2 m out where the floor runs on
+    _, free, hit = rays[0.1]
+    assert not hit[30] and hit[20:30].all() and np.allclose(free[20:30], rays[0.0][1][20:30])
+    assert not hit[40:].any()
+
+
 @pytest.mark.parametrize("kind", ["depth", "ranges"])
 def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
     obs_cfg = ObservationConfig(kind=kind, action_planes=kind == "depth", goal_map_lookahead_m=1.5,
-                                goal_map_sectors=8, range_encoding="inverse_depth")
+                                goal_map_sectors=8, range_encoding="inverse_depth", goal_map_mixed_step=0.1)
     task = TaskConfig(kind="pointgoal", odometry=PERFECT, goal_geodesic_m=(6.0, 15.0))
     a = DepthNavEnv("procedural:goal-train", task=task, sim="fast", observation=obs_cfg)
     a.reset(seed=3)
@@ -129,7 +154,8 @@ def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
     b.close()
 
 
-def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_path):
+@pytest.mark.parametrize("mixed_step", [0.0, 0.1])
+def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_path, mixed_step):
     """The export's parity runs the Navigator on the raw frames with the goals and odometry poses the env had;
     its goal planes equal the env's, so the map it builds from the frames plans the same subgoals."""
     import torch
@@ -141,13 +167,15 @@ def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_p
     from depthnav.rl.policy import ActorCritic
     from depthnav.runtime.deploy import Navigator, load_frames
 
-    obs_cfg = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5, goal_map_sectors=8)
+    obs_cfg = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5, goal_map_sectors=8,
+                                goal_map_mixed_step=mixed_step)
     task = TaskConfig(kind="pointgoal", goal_geodesic_m=(6.0, 15.0))
     config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=task, observation=obs_cfg)
     torch.manual_seed(1)
     ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3 + 8, 27, 64), 0.22, 0.5), config))
     contract = export(tmp_path / "p.pt", tmp_path / "out", world="unseen", frames=40, int8=False)
     assert contract["goal_map"]["lookahead_m"] == 1.5 and contract["parity"]["passed"]
+    assert contract["goal_map"]["mixed_step"] == Navigator.from_export(tmp_path / "out").mapper.mixed_step == mixed_step
     frames, goals, poses = load_frames(tmp_path / "out" / "frames.npz")
     with pytest.raises(FrameError, match="odometry pose"):
         Navigator.from_export(tmp_path / "out").act(frames[0], tuple(goals[0]))
