@@ -5,11 +5,15 @@ collection read), against its own range-ray map. The same 200 episodes as its ev
 `--mixed-step S`: the map ignores mixed pixels (observation.goal_map_mixed_step S: a frame pixel whose depth lies
 strictly between its two neighbours', left and right or above and below, with a step of more than S on each side,
 a resized pixel that mixes an obstacle's edge with what is behind it); results/..._between.json is S = 0.1.
+Variants of that rule (PROBE_MIXED in the environment, so the eval workers patch it too): `rows` only left-right
+neighbours; `keep-floor` keeps a pixel within 5% of the flat floor's depth at its row (the rule drops the flat
+floor's rows 13-21 too: their vertical steps exceed 10%).
 
-    python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
-    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>].json
+    [PROBE_MIXED=rows|keep-floor] python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
+    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>][_rows | _keep-floor].json
 """
 import json
+import os
 import sys
 from dataclasses import replace
 
@@ -18,12 +22,28 @@ import numpy as np
 from depthnav.config.distill import load_distill_config
 from depthnav.config.schema import ArtefactConfig
 from depthnav.envs.episodes import evaluate
+from depthnav.envs.env import pipeline_params
 from depthnav.envs.spec import EnvSpec
 from depthnav.rl.distill import _load_teacher, _teacher
+from depthnav.runtime import goalmap
+from depthnav.runtime.safety import floor_depth
+from depthnav.sim.camera import contract_camera
 
+VARIANT = os.environ.get("PROBE_MIXED", "")
 MIXED_STEP = float(sys.argv[sys.argv.index("--mixed-step") + 1]) if "--mixed-step" in sys.argv else 0.0
 PERFECT = "--perfect" in sys.argv
 CONFIG = load_distill_config("curricula/student-pointgoal.yaml", [])
+if VARIANT:
+    _both_axes, _camera = goalmap.mixed_pixels, contract_camera(CONFIG.camera)
+    _floor = floor_depth(pipeline_params(CONFIG.camera, CONFIG.preprocess), _camera["height"], _camera["vfov_deg"],
+                         _camera["tilt_down_deg"], _camera["mount_height_m"])
+
+    def _variant(depth: np.ndarray, step: float) -> np.ndarray:
+        if VARIANT == "rows":
+            return np.stack([_both_axes(row[None], step)[0] for row in depth])  # each row alone: no above-below
+        return _both_axes(depth, step) & ~(np.abs(depth - _floor) <= 0.05 * _floor)
+
+    goalmap.mixed_pixels = _variant
 if PERFECT:
     CONFIG = replace(CONFIG, camera=replace(CONFIG.camera, artefacts=ArtefactConfig(
         range_holes=False, edge_dropout=False, surface_holes=False, noise=False)))
@@ -64,6 +84,6 @@ if __name__ == "__main__":
               "per_episode": [{"seed": r.seed, "outcome": r.outcome} for r in results]}
     print({k: v for k, v in report.items() if k != "per_episode"})
     mixed = "" if not MIXED_STEP else "_between" if MIXED_STEP == 0.1 else f"_mixed{MIXED_STEP:g}"
-    name = f"probe_teacher_on_frame_map{'_perfect' if PERFECT else ''}{mixed}"
+    name = f"probe_teacher_on_frame_map{'_perfect' if PERFECT else ''}{mixed}{'_' + VARIANT if VARIANT else ''}"
     with open(f"results/{name}.json", "w") as f:
         json.dump(report, f, indent=1)
