@@ -192,6 +192,21 @@ def test_bug2_reaches_a_goal_across_an_open_room_from_odometry_alone(tmp_path):
     assert result.exit_code == 2 and "needs --task pointgoal" in result.output
 
 
+def test_the_depthmap_baseline_builds_its_map_with_the_students_mixed_pixel_rule_and_reaches_a_goal(tmp_path):
+    from depthnav.envs.episodes import eval_spec
+    from depthnav.evaluation.evaluate import make_controller, override
+
+    world = write_world(tmp_path / "room.yaml")
+    config = override(None, ["observation.goal_map_mixed_step=0.1", "task.kind=pointgoal", "task.goal=[2.4, 1.0]"])
+    spec = eval_spec(config, str(world), 40.0, sim="fast")
+    pursuit = make_controller("depthmap", spec)
+    assert pursuit.mapper.mixed_step == 0.1  # --set reaches the baseline's map as it reaches the student's
+    env = spec.make()
+    results = [run_episode(env, pursuit, s) for s in range(2)]
+    assert all(r.outcome == "success" and r.spl > 0.5 for r in results), results
+    env.close()
+
+
 def test_a_pointgoal_export_carries_the_goal_and_the_navigator_takes_it(tmp_path):
     import torch
 

@@ -301,12 +301,13 @@ class DepthMapPursuit:
     name = "depthmap"
 
     def __init__(self, camera: CameraConfig, preprocess: PreprocessConfig, task: TaskConfig,
-                 lookahead_m: float = 1.0, safety=None):
+                 lookahead_m: float = 1.0, safety=None, mixed_step: float = 0.0):
         from ..runtime.goalmap import FrameMapper, GoalMap
         from ..sim.camera import contract_camera
 
         self.task, self.safety = task, safety  # safety: the learned policy's stop (runtime/safety.py), if asked
-        self.mapper = FrameMapper(GoalMap(lookahead_m), pipeline_params(camera, preprocess), contract_camera(camera))
+        self.mapper = FrameMapper(GoalMap(lookahead_m), pipeline_params(camera, preprocess), contract_camera(camera),
+                                  mixed_step)  # observation.goal_map_mixed_step: the student's map rule
 
     def reset(self, env) -> None:
         pose = env.odometry.pose

@@ -152,7 +152,8 @@ def make_controller(kind: str, spec: EnvSpec, policy=None, stochastic: bool = Fa
     if kind == "bug2":
         return Bug2(spec.camera, spec.preprocess, spec.task)
     if kind == "depthmap":
-        return DepthMapPursuit(spec.camera, spec.preprocess, spec.task, safety=safety_stop(config) if config else None)
+        return DepthMapPursuit(spec.camera, spec.preprocess, spec.task, safety=safety_stop(config) if config else None,
+                               mixed_step=spec.observation.goal_map_mixed_step)
     return MapPlanner(spec.task)
 
 
