@@ -1,18 +1,16 @@
 teacher: checkpoints/teacher-pointgoal.pt
+co_teachers: []
 expert_behind_m: 0.0
 worlds:
 - procedural:goal-train
 - procedural:goal-train
 - maze
-rounds: 6
+rounds: 3
 frames_per_round: 40000
 beta:
 - 1.0
 - 0.5
 - 0.25
-- 0.0
-- 0.0
-- 0.0
 epochs: 3
 lr: 0.001
 batch_size: 256
@@ -21,7 +19,7 @@ episode_steps: 1000
 turn_noise: 0.0
 turn_noise_hold: 5
 action_planes: true
-action_dropout: 0.5
+action_dropout: 0.0
 keyframe_weight: 0.0
 keyframe_on: command
 validation_world: procedural:goal-validation
@@ -98,6 +96,7 @@ task:
   control_hz: 10.0
   v_max: 0.22
   w_max: 0.5
+  v_min: 0.0
   depth_rule: true
   depth_rule_value: 7
   depth_rule_fraction: 0.05
@@ -115,4 +114,7 @@ safety:
   stop_m: 0.4
   pixels: 3
   horizon_s: 2.0
+  near_m: 0.0
 collect_behind_stop: true
+drive_clean: false
+goal_map_mixed_step: 0.1
