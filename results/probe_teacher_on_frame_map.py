@@ -6,11 +6,12 @@ collection read), against its own range-ray map. The same 200 episodes as its ev
 strictly between its two neighbours', left and right or above and below, with a step of more than S on each side,
 a resized pixel that mixes an obstacle's edge with what is behind it); results/..._between.json is S = 0.1.
 Variants of that rule (PROBE_MIXED in the environment, so the eval workers patch it too): `rows` only left-right
-neighbours; `keep-floor` keeps a pixel within 5% of the flat floor's depth at its row (the rule drops the flat
+neighbours; `planar` spares a pixel whose inverse depth is linear with its two neighbours' (a plane: the far floor, a
+wall seen along its length); `keep-floor` keeps a pixel within 5% of the flat floor's depth at its row (the rule drops the flat
 floor's rows 13-21 too: their vertical steps exceed 10%).
 
-    [PROBE_MIXED=rows|keep-floor] python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
-    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>][_rows | _keep-floor].json
+    [PROBE_MIXED=rows|keep-floor|planar] python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
+    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>][_rows | _keep-floor | _planar].json
 """
 import json
 import os
@@ -38,7 +39,30 @@ if VARIANT:
     _floor = floor_depth(pipeline_params(CONFIG.camera, CONFIG.preprocess), _camera["height"], _camera["vfov_deg"],
                          _camera["tilt_down_deg"], _camera["mount_height_m"])
 
+    def _off_plane(depth: np.ndarray, step: float) -> np.ndarray:
+        """mixed_pixels sparing a pixel on a plane with its two neighbours (inverse depth linear across the three,
+        within a quarter of the step's): a smooth steep surface, the far floor or a wall seen along its length."""
+        out = np.zeros(depth.shape, bool)
+        with np.errstate(divide="ignore"):
+            inverse = np.where(depth > 0, 1.0 / np.maximum(depth, 1e-9), 0.0)
+        for axis in (0, 1):
+            inv = np.moveaxis(inverse, axis, -1)
+            bend = np.abs(inv[..., :-2] + inv[..., 2:] - 2 * inv[..., 1:-1])
+            planar = bend <= 0.25 * np.abs(inv[..., :-2] - inv[..., 2:])
+            np.moveaxis(out, axis, -1)[..., 1:-1] |= np.moveaxis(_both_axes_one(depth, step, axis), axis, -1) & ~planar
+        return out
+
+    def _both_axes_one(depth: np.ndarray, step: float, axis: int) -> np.ndarray:
+        """mixed_pixels along one axis only, cut to the interior of that axis."""
+        d = np.moveaxis(depth, axis, -1)
+        mid, lo, hi = d[..., 1:-1], d[..., :-2], d[..., 2:]
+        rising = (mid > lo * (1 + step)) & (hi > mid * (1 + step))
+        falling = (mid < lo / (1 + step)) & (hi < mid / (1 + step))
+        return np.moveaxis((rising | falling) & (lo > 0) & (hi > 0), -1, axis)
+
     def _variant(depth: np.ndarray, step: float) -> np.ndarray:
+        if VARIANT == "planar":
+            return _off_plane(depth, step)
         if VARIANT == "rows":
             return np.stack([_both_axes(row[None], step)[0] for row in depth])  # each row alone: no above-below
         return _both_axes(depth, step) & ~(np.abs(depth - _floor) <= 0.05 * _floor)
