@@ -7,11 +7,11 @@ strictly between its two neighbours', left and right or above and below, with a 
 a resized pixel that mixes an obstacle's edge with what is behind it); results/..._between.json is S = 0.1.
 Variants of that rule (PROBE_MIXED in the environment, so the eval workers patch it too): `rows` only left-right
 neighbours; `planar` spares a pixel whose inverse depth is linear with its two neighbours' (a plane: the far floor, a
-wall seen along its length); `keep-floor` keeps a pixel within 5% of the flat floor's depth at its row (the rule drops the flat
+wall seen along its length), `planar-rows` only along a row (walls, not the far floor); `keep-floor` keeps a pixel within 5% of the flat floor's depth at its row (the rule drops the flat
 floor's rows 13-21 too: their vertical steps exceed 10%).
 
-    [PROBE_MIXED=rows|keep-floor|planar] python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
-    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>][_rows | _keep-floor | _planar].json
+    [PROBE_MIXED=rows|keep-floor|planar|planar-rows] python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
+    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>][_rows | _keep-floor | _planar | _planar-rows].json
 """
 import json
 import os
@@ -39,7 +39,7 @@ if VARIANT:
     _floor = floor_depth(pipeline_params(CONFIG.camera, CONFIG.preprocess), _camera["height"], _camera["vfov_deg"],
                          _camera["tilt_down_deg"], _camera["mount_height_m"])
 
-    def _off_plane(depth: np.ndarray, step: float) -> np.ndarray:
+    def _off_plane(depth: np.ndarray, step: float, axes=(0, 1)) -> np.ndarray:
         """mixed_pixels sparing a pixel on a plane with its two neighbours (inverse depth linear across the three,
         within a quarter of the step's): a smooth steep surface, the far floor or a wall seen along its length."""
         out = np.zeros(depth.shape, bool)
@@ -48,7 +48,7 @@ if VARIANT:
         for axis in (0, 1):
             inv = np.moveaxis(inverse, axis, -1)
             bend = np.abs(inv[..., :-2] + inv[..., 2:] - 2 * inv[..., 1:-1])
-            planar = bend <= 0.25 * np.abs(inv[..., :-2] - inv[..., 2:])
+            planar = (bend <= 0.25 * np.abs(inv[..., :-2] - inv[..., 2:])) & (axis in axes)
             np.moveaxis(out, axis, -1)[..., 1:-1] |= np.moveaxis(_both_axes_one(depth, step, axis), axis, -1) & ~planar
         return out
 
@@ -63,6 +63,8 @@ if VARIANT:
     def _variant(depth: np.ndarray, step: float) -> np.ndarray:
         if VARIANT == "planar":
             return _off_plane(depth, step)
+        if VARIANT == "planar-rows":  # spare planes left-right only (walls seen along their length), not the floor's
+            return _off_plane(depth, step, axes=(1,))
         if VARIANT == "rows":
             return np.stack([_both_axes(row[None], step)[0] for row in depth])  # each row alone: no above-below
         return _both_axes(depth, step) & ~(np.abs(depth - _floor) <= 0.05 * _floor)
