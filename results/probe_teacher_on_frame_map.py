@@ -70,6 +70,21 @@ if VARIANT:
         return _both_axes(depth, step) & ~(np.abs(depth - _floor) <= 0.05 * _floor)
 
     goalmap.mixed_pixels = _variant
+# PROBE_ROW_SAMPLE=1: the map's row geometry (safety.row_tangents) at row i + 1, where the simulator's direct render
+# samples its rows (sim/fastsim.py: TinyRenderer's), instead of the pixel centre i + 0.5 that a resized native
+# frame, and the robot's, has
+ROW_SAMPLE = os.environ.get("PROBE_ROW_SAMPLE") == "1"
+if ROW_SAMPLE:
+    import math
+
+    from depthnav.runtime import safety
+
+    def _rows_as_rendered(params, camera_rows: int, vfov_deg: float) -> np.ndarray:
+        rows = params.size[1] if params.resize else camera_rows
+        keep = params.keep_rows if params.crop else rows
+        return (np.arange(keep) + 1.0 - rows / 2) / ((rows / 2) / math.tan(math.radians(vfov_deg) / 2))
+
+    safety.row_tangents = _rows_as_rendered
 if PERFECT:
     CONFIG = replace(CONFIG, camera=replace(CONFIG.camera, artefacts=ArtefactConfig(
         range_holes=False, edge_dropout=False, surface_holes=False, noise=False)))
@@ -110,6 +125,7 @@ if __name__ == "__main__":
               "per_episode": [{"seed": r.seed, "outcome": r.outcome} for r in results]}
     print({k: v for k, v in report.items() if k != "per_episode"})
     mixed = "" if not MIXED_STEP else "_between" if MIXED_STEP == 0.1 else f"_mixed{MIXED_STEP:g}"
-    name = f"probe_teacher_on_frame_map{'_perfect' if PERFECT else ''}{mixed}{'_' + VARIANT if VARIANT else ''}"
+    name = (f"probe_teacher_on_frame_map{'_perfect' if PERFECT else ''}{mixed}{'_' + VARIANT if VARIANT else ''}"
+            f"{'_rows_as_rendered' if ROW_SAMPLE else ''}")
     with open(f"results/{name}.json", "w") as f:
         json.dump(report, f, indent=1)
