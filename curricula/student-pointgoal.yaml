@@ -9,9 +9,9 @@
 # No past-motion dropout: the shipped student's fit never hid its command planes (a bug then zeroed two map-sector
 # planes instead, fixed at 504240c), and hiding them (student-early.yaml's 0.5) gave 56.5/63.5/59.0% for rounds 0-2
 # against 63.0/73.0/75.5% (goal-validation 200, seed 0); this fit without it: 69.5/72.5/72.5%.
-# Its goal map ignores mixed pixels (goal_map_mixed_step 0.1, docs/model.md "Mixed pixels"): resized pixels at depth
-# edges had filled the frames' map with phantom obstacles, on which the teacher itself reached 67.0% of goal-validation
-# 200 against 83.5% on its own range map (84.0% on the map without them). With it the rounds reached 80.0/89.0/83.5%
+# Its goal map ignores mixed pixels (goal_map_mixed_step 0.1, docs/model.md "Mixed pixels"): phantom obstacles had
+# filled the frames' map (in simulation mostly the far floor, rendered half a row below the modelled rows), on which
+# the teacher itself reached 67.0% of goal-validation 200 against 83.5% on its own range map (84.0% with the rule). With it the rounds reached 80.0/89.0/83.5%
 # of goal-validation 200 (seed 0, behind the stop) against 69.5/72.5/72.5% without: checkpoints/pointgoal.pt is
 # round 1 of that run.
 extends: student-early.yaml

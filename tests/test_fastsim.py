@@ -105,3 +105,39 @@ def test_fast_env_builds_no_pybullet_bodies_and_numbers_them_as_pybullet_does(wo
     finally:
         reference.close()
         fast.close()
+
+
+@pytest.mark.parametrize("sim", ["pybullet", "fast"])
+def test_pixel_centres_put_the_flat_floor_where_the_stop_and_the_map_model_it(sim):
+    """TinyRenderer samples row i at i + 1, half a row below the centre that safety.floor_depth assumes (and a resized
+    native frame has): near the horizon the floor then reads under 0.85 of the model, an obstacle on the goal map.
+    camera.pixel_centres renders at the centres; both backends still agree pixel for pixel."""
+    from dataclasses import replace
+
+    from depthnav.config.schema import ArtefactConfig, CameraConfig, PreprocessConfig
+    from depthnav.envs.env import pipeline_params
+    from depthnav.runtime.safety import floor_depth, frame_depth
+    from depthnav.sim.camera import contract_camera
+
+    clean = replace(CameraConfig(), artefacts=ArtefactConfig(range_holes=False, edge_dropout=False, surface_holes=False,
+                                                             noise=False))
+    params = pipeline_params(clean, PreprocessConfig())
+    c = contract_camera(clean)
+    model = floor_depth(params, c["height"], c["vfov_deg"], c["tilt_down_deg"], c["mount_height_m"])[13:18, 0]
+
+    def floor_rows(camera):  # the flat floor's depth in rows 13-17: a row's most common value, farthest over spawns
+        env = DepthNavEnv("procedural:validation", camera, train=False, sim=sim)
+        seen = np.zeros(5)
+        for seed in range(10):
+            depth = frame_depth(env.reset(seed=seed)[0][0], params)
+            for k, row in enumerate(np.round(depth[13:18], 2)):
+                values, counts = np.unique(row, return_counts=True)
+                seen[k] = max(seen[k], values[counts.argmax()]) if counts.max() >= 8 else seen[k]
+        env.close()
+        return seen
+
+    assert np.allclose(floor_rows(replace(clean, pixel_centres=True)), model, rtol=0.02)
+    assert floor_rows(clean)[0] < 0.85 * model[0]  # as trained to date: the far floor is an obstacle to the rule
+    if sim == "fast":
+        r = backend_agreement("procedural:validation", poses=50, seed=1, camera=replace(clean, pixel_centres=True))
+        assert r["pixels_within_1cm"] >= 0.99, r

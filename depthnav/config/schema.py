@@ -71,6 +71,11 @@ class CameraConfig:
     width: int = 640  # native resolution
     height: int = 360
     render: Literal["direct", "native"] = "direct"  # direct: render at the pipeline's size (fast)
+    # sample each rendered pixel at its centre, as a resized native frame and the robot's are, and as the safety
+    # stop's and goal map's geometry (safety.row_tangents) assume; False: where TinyRenderer samples, half a row
+    # lower and half a column left, which on the direct path puts the far floor's rows under 0.85 of the modelled
+    # floor (a phantom obstacle ring 2.3-3.5 m out on the goal map). Every policy to date was trained with False
+    pixel_centres: bool = False
     mount_height_m: float = 0.20  # just above the Burger's 0.192 m top plate
     mount_forward_m: float = 0.06  # near the front edge (the body is 0.138 m long)
     tilt_deg: float = 10.0  # pitched down: low bricks stay in view down to ~0.2 m (at 0 deg they vanish inside 0.375 m)

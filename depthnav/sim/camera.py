@@ -17,6 +17,12 @@ from ..config.schema import ArtefactConfig, CameraConfig
 from .robot import Pose
 
 
+# the projection's x and y offsets, times 1 / size (half a pixel in NDC), that move TinyRenderer's samples (x = j,
+# y = i + 1, rows downward) to the pixel centres: the signs measured against the fast backend's centres (99.95% of
+# pixels within 1 cm against 47% or less with either sign flipped; tests/test_fastsim.py)
+PIXEL_SHIFT = (1.0, 1.0)
+
+
 def render_size(camera: CameraConfig, scale: float | None) -> tuple[int, int]:
     """(width, height) actually rendered: native, or native * scale on the direct path."""
     if camera.render == "direct" and scale is not None:
@@ -47,8 +53,11 @@ class DepthCamera:
         self.client = client
         self.width, self.height = size
         self.special = np.array(sorted(special_bodies), np.int32)
-        self.projection = p.computeProjectionMatrixFOV(
-            camera.vfov_deg, self.width / self.height, camera.near_clip_m, camera.far_clip_m)
+        self.projection = list(p.computeProjectionMatrixFOV(
+            camera.vfov_deg, self.width / self.height, camera.near_clip_m, camera.far_clip_m))
+        if camera.pixel_centres:  # shift the image half a pixel so that TinyRenderer's samples fall on the centres
+            self.projection[8] += PIXEL_SHIFT[0] / self.width
+            self.projection[9] += PIXEL_SHIFT[1] / self.height
 
     def render(self, pose: Pose) -> tuple[np.ndarray, np.ndarray | None]:
         """Clean planar depth (H x W float32, metres) and, if the world has special surfaces, the body mask."""

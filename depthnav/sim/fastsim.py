@@ -83,8 +83,9 @@ class FastCamera:
         # against 58% with centres (j + 0.5, i + 0.5)
         tan_v = math.tan(math.radians(camera.vfov_deg) / 2)
         tan_h = tan_v * self.width / self.height
-        self.u = (2 * np.arange(self.width) / self.width - 1) * tan_h  # right
-        self.v = (1 - 2 * (np.arange(self.height) + 1) / self.height) * tan_v  # up
+        col, row = (0.5, 0.5) if camera.pixel_centres else (0.0, 1.0)  # camera.pixel_centres: at the centres
+        self.u = (2 * (np.arange(self.width) + col) / self.width - 1) * tan_h  # right
+        self.v = (1 - 2 * (np.arange(self.height) + row) / self.height) * tan_v  # up
         self.cull = True  # test each column's rays only against the obstacles its fan of rays can reach (False: all)
 
     def render(self, pose: Pose) -> tuple[np.ndarray, np.ndarray | None]:
