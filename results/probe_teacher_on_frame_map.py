@@ -7,11 +7,14 @@ strictly between its two neighbours', left and right or above and below, with a 
 a resized pixel that mixes an obstacle's edge with what is behind it); results/..._between.json is S = 0.1.
 Variants of that rule (PROBE_MIXED in the environment, so the eval workers patch it too): `rows` only left-right
 neighbours; `planar` spares a pixel whose inverse depth is linear with its two neighbours' (a plane: the far floor, a
-wall seen along its length), `planar-rows` only along a row (walls, not the far floor); `keep-floor` keeps a pixel within 5% of the flat floor's depth at its row (the rule drops the flat
-floor's rows 13-21 too: their vertical steps exceed 10%).
+wall seen along its length), `planar-rows` only along a row (walls, not the far floor); `keep-floor` keeps a pixel
+within 5% of the flat floor's depth at its row (the rule drops the flat floor's rows 13-21 too: their vertical steps
+exceed 10%). PROBE_ROW_SAMPLE=1: the map's rows where the direct render samples them (below).
 
-    [PROBE_MIXED=rows|keep-floor|planar|planar-rows] python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
-    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>][_rows | _keep-floor | _planar | _planar-rows].json
+    [PROBE_MIXED=rows|keep-floor|planar|planar-rows] [PROBE_ROW_SAMPLE=1] \
+        python results/probe_teacher_on_frame_map.py [--perfect] [--mixed-step S]
+    # writes results/probe_teacher_on_frame_map[_perfect][_between | _mixed<S>]
+    #        [_rows | _keep-floor | _planar | _planar-rows][_rows_as_rendered].json
 """
 import json
 import os
@@ -49,16 +52,15 @@ if VARIANT:
             inv = np.moveaxis(inverse, axis, -1)
             bend = np.abs(inv[..., :-2] + inv[..., 2:] - 2 * inv[..., 1:-1])
             planar = (bend <= 0.25 * np.abs(inv[..., :-2] - inv[..., 2:])) & (axis in axes)
-            np.moveaxis(out, axis, -1)[..., 1:-1] |= np.moveaxis(_both_axes_one(depth, step, axis), axis, -1) & ~planar
+            mixed = np.moveaxis(_one_axis(depth, step, axis), axis, -1)[..., 1:-1]
+            np.moveaxis(out, axis, -1)[..., 1:-1] |= mixed & ~planar
         return out
 
-    def _both_axes_one(depth: np.ndarray, step: float, axis: int) -> np.ndarray:
-        """mixed_pixels along one axis only, cut to the interior of that axis."""
-        d = np.moveaxis(depth, axis, -1)
-        mid, lo, hi = d[..., 1:-1], d[..., :-2], d[..., 2:]
-        rising = (mid > lo * (1 + step)) & (hi > mid * (1 + step))
-        falling = (mid < lo / (1 + step)) & (hi < mid / (1 + step))
-        return np.moveaxis((rising | falling) & (lo > 0) & (hi > 0), -1, axis)
+    def _one_axis(depth: np.ndarray, step: float, axis: int) -> np.ndarray:
+        """mixed_pixels with the neighbours along one axis only (1: left-right, 0: above-below): each line alone."""
+        lines = depth if axis == 1 else depth.T
+        mask = np.stack([_both_axes(line[None], step)[0] for line in lines])
+        return mask if axis == 1 else mask.T
 
     def _variant(depth: np.ndarray, step: float) -> np.ndarray:
         if VARIANT == "planar":
@@ -66,7 +68,7 @@ if VARIANT:
         if VARIANT == "planar-rows":  # spare planes left-right only (walls seen along their length), not the floor's
             return _off_plane(depth, step, axes=(1,))
         if VARIANT == "rows":
-            return np.stack([_both_axes(row[None], step)[0] for row in depth])  # each row alone: no above-below
+            return _one_axis(depth, step, 1)  # no above-below
         return _both_axes(depth, step) & ~(np.abs(depth - _floor) <= 0.05 * _floor)
 
     goalmap.mixed_pixels = _variant
@@ -75,14 +77,13 @@ if VARIANT:
 # frame, and the robot's, has
 ROW_SAMPLE = os.environ.get("PROBE_ROW_SAMPLE") == "1"
 if ROW_SAMPLE:
-    import math
-
     from depthnav.runtime import safety
 
+    _at_centres = safety.row_tangents
+
     def _rows_as_rendered(params, camera_rows: int, vfov_deg: float) -> np.ndarray:
-        rows = params.size[1] if params.resize else camera_rows
-        keep = params.keep_rows if params.crop else rows
-        return (np.arange(keep) + 1.0 - rows / 2) / ((rows / 2) / math.tan(math.radians(vfov_deg) / 2))
+        tangents = _at_centres(params, camera_rows, vfov_deg)
+        return tangents + 0.5 * (tangents[1] - tangents[0])  # half a row (1 / fy) lower
 
     safety.row_tangents = _rows_as_rendered
 if PERFECT:
