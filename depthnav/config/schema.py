@@ -273,7 +273,8 @@ class ObservationConfig:
     goal_map_sectors: int = 0
     # a depth env's map from the frames ignores mixed pixels (goalmap.mixed_pixels): depths strictly between both
     # neighbours' with a step over this fraction on each side, a resized pixel mixing an obstacle's edge with what
-    # is behind it (they filled the frames' map with phantom obstacles); 0: off
+    # is behind it on the robot; in simulation it mostly drops the far floor's rows, which the direct render samples
+    # half a row low (camera.pixel_centres) and which filled the frames' map with phantom obstacles; 0: off
     goal_map_mixed_step: float = 0.0
 
     def __post_init__(self) -> None:

@@ -212,7 +212,7 @@ class GoalMap:
 def mixed_pixels(depth: np.ndarray, step: float) -> np.ndarray:
     """Pixels whose depth lies strictly between their two neighbours', left-right or above-below, more than `step`
     (a fraction) from each: a resized pixel that mixes an obstacle's edge with what lies behind it, and reads as an
-    obstacle where there is none."""
+    obstacle where there is none. Steep smooth surfaces match too: the far floor's rows, a wall seen along its length."""
     out = np.zeros(depth.shape, bool)
     for axis in (0, 1):
         d = np.moveaxis(depth, axis, -1)
