@@ -99,6 +99,11 @@ class DistillConfig:
         # file is refused when it is read, not after the teacher loads
         self.student_run_config(ObservationConfig())
 
+    def student_keys(self) -> dict:
+        """The observation keys the student sets itself; the rest it shares with its teacher (STUDENT_SHARES in its
+        checkpoint; all of the teacher's in the collection env, which also computes the teacher's observation)."""
+        return {"kind": "depth", "action_planes": self.action_planes, "goal_map_mixed_step": self.goal_map_mixed_step}
+
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
         context (history frames and stride: it imitates from the same span of time), its heading memory, and a
@@ -107,8 +112,7 @@ class DistillConfig:
         stage = StageConfig(name="distill", world=self.worlds[0], max_steps=self.rounds * self.frames_per_round,
                             generator=self.generator)
         shared = {k: getattr(teacher_obs, k) for k in STUDENT_SHARES}
-        observation = ObservationConfig(action_planes=self.action_planes, goal_map_mixed_step=self.goal_map_mixed_step,
-                                        **shared)
+        observation = ObservationConfig(**self.student_keys(), **shared)
         return RunConfig(stages=(stage,), seed=self.seed, network=self.network, camera=self.camera, observation=observation,
                          preprocess=self.preprocess, task=replace(self.task, max_episode_steps=self.episode_steps),
                          safety=self.safety)

@@ -189,8 +189,7 @@ def _env(config: DistillConfig, world: str, teacher, train: bool):
     task = replace(config.task, max_episode_steps=config.episode_steps)
     preprocess = replace(config.preprocess, noise=False) if config.drive_clean else config.preprocess
     return EnvSpec(world, config.camera, preprocess, task, train=train,
-                   observation=replace(teacher.observation, kind="depth", action_planes=config.action_planes,
-                                       goal_map_mixed_step=config.goal_map_mixed_step),
+                   observation=replace(teacher.observation, **config.student_keys()),
                    generator=config.generator, sim=config.sim,
                    privileged=teacher.privileged).make()
 
