@@ -109,6 +109,13 @@ def test_the_last_resort_turns_away_from_what_is_near_anywhere_in_view_and_backs
     assert no_memory.command(squeeze, creep_right)[0] == 0.0  # without the arc check's memory, no reverse
     with pytest.raises(Invalid, match="stop_m"):
         SafetyConfig(stop_m=0.4, near_m=0.4)
+    slow_arc = np.array([0.08, -0.03], np.float32)  # slower than 0.1 m/s, faster than the default creep (0.05)
+    plain = SafetyConfig(stop_m=0.4, near_m=0.3)
+    assert safety_stop(replace(CONFIG, safety=plain)).command(right_brick, slow_arc) is slow_arc
+    arcs_too = safety_stop(replace(CONFIG, safety=replace(plain, near_creep_m_s=0.1)))
+    assert arcs_too.command(right_brick, slow_arc).tolist() == [0.0, W_MAX]
+    with pytest.raises(Invalid, match=r"\(0, 0.22\] m/s"):
+        SafetyConfig(stop_m=0.4, near_m=0.3, near_creep_m_s=0.0)
 
 
 def test_a_reverse_reads_as_standing_still_in_the_policys_previous_command():
@@ -222,7 +229,7 @@ def test_the_navigator_runs_the_contracts_safety_stop_as_the_eval_controller_doe
     ckpt.save(path, ckpt.policy_payload(policy, config))
     contract = export(path, tmp_path / "export", frames=4, int8=False)
     assert contract["safety"] == {"stop_m": 0.4, "pixels": 3, "horizon_s": horizon_s, "near_m": near_m,
-                                  "footprint_m": [0.138, 0.178]}
+                                  "near_creep_m_s": 0.05, "footprint_m": [0.138, 0.178]}
     nav = Navigator.from_export(tmp_path / "export")
     controller = LearnedController(policy, safety=safety_stop(config))
     # raw 640 x 360 frames in millimetres: an empty floor, and a box face 0.3 m ahead in the lower middle

@@ -313,8 +313,10 @@ class SafetyConfig:
     stop_m: float = 0.0
     pixels: int = 3
     horizon_s: float = 0.0
-    # the last resort: obstacle pixels anywhere in view nearer than near_m turn the robot away from them (0: off)
+    # the last resort: obstacle pixels anywhere in view nearer than near_m turn the robot away from them (0: off),
+    # while the policy's command is slower than near_creep_m_s (faster passes it leaves alone)
     near_m: float = 0.0
+    near_creep_m_s: float = 0.05
 
     def __post_init__(self) -> None:
         check(0 <= self.stop_m <= 2.0, "stop_m", f"must be in [0, 2] m (0: off), got {self.stop_m}")
@@ -323,6 +325,8 @@ class SafetyConfig:
         check(self.horizon_s == 0 or self.stop_m > 0, "horizon_s", "needs the stop itself (stop_m > 0)")
         check(self.near_m == 0 or 0 < self.near_m < self.stop_m, "near_m",
               f"must be in (0, stop_m) m (0: off), got {self.near_m}")
+        check(0 < self.near_creep_m_s <= V_MAX, "near_creep_m_s",
+              f"must be in (0, {V_MAX}] m/s, got {self.near_creep_m_s}")
 
 
 @dataclass(frozen=True)

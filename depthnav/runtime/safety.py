@@ -15,15 +15,16 @@ students' brick collisions were side hits, the brick 0.3-0.45 m away at 35-65 de
 arcing into it, the middle sectors never seeing it, and the brick's near part below the cropped view by then
 (results/probe_stop.py). A rule on the outer sectors alone (straighten any turn toward near pixels there) traded
 its brick collisions for others: it blocks turns away from a person with a wall on the other side.
-The last resort (`near_m` > 0) comes before both: while the policy creeps (under CREEP_M_S) and at least `pixels`
-obstacle pixels anywhere in the frame read nearer than near_m, the command becomes a turn in place away from the
-image half with more of them, or, with them in both halves and the arc check's memory on, reversing at BACK_M_S (up
-to BACK_S, while the footprint's way back is clear of remembered points). Why: every student collision on validation
-and test is the depth rule (planar depth under 0.2 m in view), none a contact; in a replay of them the robot crept
-(0.02 m/s, turning under a tenth of w_max) toward an obstacle 40-50 deg off its heading, where the middle sectors do
-not look, until its planar depth fell under 0.2 m; a turn away takes it out of view. Acting on commands at any speed
-it fired on fast passes too, 1-4 steps an episode, and the turns sent the roamer elsewhere (timeouts 8.5 -> 17.0% of
-validation 200).
+The last resort (`near_m` > 0) comes before both: while the policy creeps (slower than `near_creep_m_s`, by default
+CREEP_M_S) and at least `pixels` obstacle pixels anywhere in the frame read nearer than near_m, the command becomes a
+turn in place away from the image half with more of them, or, with them in both halves and the arc check's memory
+on, reversing at BACK_M_S (up to BACK_S, while the footprint's way back is clear of remembered points). Why: every
+student collision on validation and test is the depth rule (planar depth under 0.2 m in view), none a contact; in a
+replay of them the robot crept (0.02 m/s, turning under a tenth of w_max) toward an obstacle 40-50 deg off its
+heading, where the middle sectors do not look, until its planar depth fell under 0.2 m; a turn away takes it out of
+view. Acting on commands at any speed it fired on fast passes too, 1-4 steps an episode, and the turns sent the roamer
+elsewhere (timeouts 8.5 -> 17.0% of validation 200). The pointgoal student also arcs slowly (0.03-0.1 m/s, turning at
+0.2-0.45 rad/s) into what is beside it (results/probe_stop_collisions.py): its file sets near_creep_m_s 0.1.
 A policy's own reverse (a reverse gear, `task.v_min` < 0) backs away from what is ahead, so neither the stop ahead nor
 the last resort acts on it: it passes while the footprint's way back is clear of remembered points, else becomes a
 turn in place.
@@ -49,7 +50,7 @@ STEPS_PER_S = 10  # the arc check's poses per second of its horizon
 REACH_M = 1.0  # the arc check remembers obstacle pixels this near
 BACK_M_S = 0.1  # the last resort's reverse speed
 BACK_S = 1.0  # the longest the last resort reverses in one go (0.1 m at BACK_M_S)
-CREEP_M_S = 0.05  # the last resort acts on policy commands slower than this (and not reversing)
+CREEP_M_S = 0.05  # the last resort acts on policy commands slower than this (and not reversing), unless set
 BACK_CHECK_S = 0.3  # a reverse passes while the footprint's way back for this long meets no remembered point
 
 
@@ -99,7 +100,8 @@ def build(safety: dict, params: PipelineParams, camera: dict, w_max: float, cont
     floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
     ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
     return SafetyStop(safety["stop_m"], safety["pixels"], params, floor, w_max, safety.get("horizon_s", 0.0), ground,
-                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz, safety.get("near_m", 0.0))
+                      camera["mount_forward_m"], tuple(footprint_m), 1.0 / control_hz, safety.get("near_m", 0.0),
+                      safety.get("near_creep_m_s", CREEP_M_S))
 
 
 class SafetyStop:
@@ -108,10 +110,10 @@ class SafetyStop:
     def __init__(self, stop_m: float, pixels: int, params: PipelineParams, floor_m: np.ndarray, w_max: float,
                  horizon_s: float = 0.0, ground: tuple[np.ndarray, np.ndarray] | None = None,
                  mount_forward_m: float = 0.0, footprint_m: tuple[float, float] = (0.0, 0.0), dt: float = 0.1,
-                 near_m: float = 0.0):
+                 near_m: float = 0.0, near_creep_m_s: float = CREEP_M_S):
         self.stop_m, self.pixels, self.params, self.floor_m, self.w_max = stop_m, pixels, params, floor_m, w_max
         self.horizon_s, self.ground, self.mount_forward_m = horizon_s, ground, mount_forward_m  # the arc check
-        self.near_m = near_m  # the last resort (0: off)
+        self.near_m, self.near_creep_m_s = near_m, near_creep_m_s  # the last resort (near_m 0: off)
         self.backing = 0  # steps of the last resort's current reverse
         self.away = 0.0  # the last resort's latched turn (+1 left, -1 right), 0 while nothing is that near
         self.half = (footprint_m[0] / 2 + MARGIN_M, footprint_m[1] / 2 + MARGIN_M)
@@ -138,7 +140,7 @@ class SafetyStop:
         side = width // SECTORS * 2
         ahead = obstacle[:, side : width - side] & (depth[:, side : width - side] < self.stop_m)
         # the last resort's mask only where it can act: off (the shipped default) it costs nothing a step
-        near = obstacle & (depth < self.near_m) if self.near_m > 0 and 0 <= action[0] < CREEP_M_S else None
+        near = obstacle & (depth < self.near_m) if self.near_m > 0 and 0 <= action[0] < self.near_creep_m_s else None
         if action[0] < 0:
             command = self._reverse(action)
         elif near is not None and np.count_nonzero(near) >= self.pixels:
