@@ -78,9 +78,11 @@ endif
 
 # The pointgoal policy (docs/model.md#pointgoal): the goal-map teacher (curricula/teacher-pointgoal.yaml, its last
 # checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the best of the student's
-# three rounds on 200 goal-validation episodes behind the safety stop and arc check is runs/pointgoal.pt. Every
+# three rounds on 200 goal-validation episodes behind the safety stop, arc check and last resort is runs/pointgoal.pt. Every
 # part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
 GOAL_PICK := --world procedural:goal-validation --episodes 200 --seed 60 --sim fast --workers 2
+# the pointgoal file's safety: the stop and arc check, and the last resort on creeps and slow arcs (docs/model.md)
+GOAL_SAFETY := $(STOP) --set safety.near_m=0.25 --set safety.near_creep_m_s=0.1
 train-goal: $(STAMP)
 	if ! grep -qs '"finished": true' $(RUNS)/teacher-pointgoal-seed$(SEED)/summary.json; then \
 		if test -d $(RUNS)/teacher-pointgoal-seed$(SEED); then $(BIN)/depthnav resume $(RUNS)/teacher-pointgoal-seed$(SEED) || exit 1; \
@@ -93,7 +95,7 @@ train-goal: $(STAMP)
 			--teacher $(RUNS)/teacher-pointgoal.pt || exit 1; fi; \
 	fi
 	test -f $(RUNS)/pointgoal.pt || $(BIN)/depthnav pick $(foreach r,0 1 2,$(RUNS)/student-pointgoal-seed$(SEED)/rounds/round$(r).pt) \
-		--out $(RUNS)/pointgoal.pt $(GOAL_PICK) $(STOP) --json $(RUNS)/pick-pointgoal.json
+		--out $(RUNS)/pointgoal.pt $(GOAL_PICK) $(GOAL_SAFETY) --json $(RUNS)/pick-pointgoal.json
 
 train-paper: $(STAMP)
 	$(BIN)/depthnav train curricula/paper.yaml
