@@ -78,8 +78,8 @@ endif
 
 # The pointgoal policy (docs/model.md#pointgoal): the goal-map teacher (curricula/teacher-pointgoal.yaml, its last
 # checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the best of the student's
-# three rounds on 200 goal-validation episodes behind the safety stop, arc check and last resort is runs/pointgoal.pt. Every
-# part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
+# three rounds on 200 goal-validation episodes behind the safety stop, arc check and last resort is
+# runs/pointgoal.pt. Every part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
 GOAL_PICK := --world procedural:goal-validation --episodes 200 --seed 60 --sim fast --workers 2
 # the pointgoal file's safety: the stop and arc check, and the last resort on creeps and slow arcs (docs/model.md)
 GOAL_SAFETY := $(STOP) --set safety.near_m=0.25 --set safety.near_creep_m_s=0.1
