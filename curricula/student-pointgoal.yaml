@@ -12,8 +12,8 @@
 # Its goal map ignores mixed pixels (goal_map_mixed_step 0.1, docs/model.md "Mixed pixels"): phantom obstacles had
 # filled the frames' map (in simulation mostly the far floor, rendered half a row below the modelled rows), on which
 # the teacher itself reached 67.0% of goal-validation 200 against 83.5% on its own range map (84.0% with the rule). With it the rounds reached 80.0/89.0/83.5%
-# of goal-validation 200 (seed 0, behind the stop) against 69.5/72.5/72.5% without: checkpoints/pointgoal.pt is
-# round 1 of that run.
+# of goal-validation 200 (seed 0, behind the stop) against 69.5/72.5/72.5% without. checkpoints/pointgoal.pt is
+# round 1 of seed 2's run (make train-goal SEED=2, teacher seed 2: checkpoints/teacher-pointgoal.pt).
 extends: student-early.yaml
 teacher: checkpoints/teacher-pointgoal.pt
 rounds: 3

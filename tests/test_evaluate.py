@@ -333,11 +333,13 @@ def test_the_failure_breakdown_reads_the_situation_of_each_failure():
 
     out = failures([episode("collision", (0.0, 0.5), 4.0, stood=30.0), episode("collision", (0.2, 0.1), 4.0),
                     episode("collision", (0.01, -0.5), 2.0, stood=9.9), episode("timeout", (0.0, 0.0), 0.8, stood=60.0),
-                    episode("timeout", (0.1, 0.0), 7.0), episode("success", (0.2, 0.0), 0.0, geodesic=10.0, stood=20.0),
+                    episode("timeout", (0.1, 0.0), 7.0), episode("timeout", (0.0, 0.0), None),
+                    episode("success", (0.2, 0.0), 0.0, geodesic=10.0, stood=20.0),
                     episode("collision", (-0.1, 0.0), 3.0, geodesic=10.0)])
     assert out["collisions_turning_in_place"] == 2 and out["collisions_driving"] == 1
     assert out["collisions_reversing"] == 1  # backing into what the camera does not see
     assert out["failures_after_standing_still"] == {"collision": 1, "timeout": 1}  # successes do not count
-    assert out["timeouts_by_remaining_m"] == {"<1.5": 1, "1.5-5": 0, ">=5": 1}
-    assert out["success_by_detour"]["<1.2"] == {"success": 0, "episodes": 5}  # 5.5 m for 5 m of line
+    # a timeout with no path left to measure ended beside an obstacle, inside the grown map's margin
+    assert out["timeouts_by_remaining_m"] == {"<1.5": 1, "1.5-5": 0, ">=5": 1, "beside_obstacle": 1}
+    assert out["success_by_detour"]["<1.2"] == {"success": 0, "episodes": 6}  # 5.5 m for 5 m of line
     assert out["success_by_detour"][">=1.6"] == {"success": 1, "episodes": 2}  # 10 m for 5 m

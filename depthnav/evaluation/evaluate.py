@@ -111,9 +111,12 @@ def failures(results: list[EpisodeResult]) -> dict[str, Any]:
                                for kind in ("collision", "timeout")}}
     if not results or results[0].geodesic_m is None:
         return out
-    stuck = [r.remaining_m for r in results if r.outcome == "timeout" and r.remaining_m is not None]
+    timeouts = [r.remaining_m for r in results if r.outcome == "timeout"]
+    stuck = [d for d in timeouts if d is not None]
+    # no path left to measure: the robot's centre ended nearer an obstacle than its circumscribed radius (the
+    # grown map's margin), i.e. pressed against it
     out["timeouts_by_remaining_m"] = {"<1.5": sum(d < 1.5 for d in stuck), "1.5-5": sum(1.5 <= d < 5 for d in stuck),
-                                      ">=5": sum(d >= 5 for d in stuck)}
+                                      ">=5": sum(d >= 5 for d in stuck), "beside_obstacle": len(timeouts) - len(stuck)}
     bins: dict[str, list[int]] = {"<1.2": [0, 0], "1.2-1.6": [0, 0], ">=1.6": [0, 0]}
     for r in results:
         straight = math.hypot(r.goal[0] - r.spawn[0], r.goal[1] - r.spawn[1])
