@@ -1,7 +1,8 @@
 """What the pipeline's training noise does to the pointgoal student's collection env: the goal map's sectors (the
 nearest obstacle per bearing sector within 1.5 m, 1 - d / 1.5) that the student's planes and the teacher's
 privileged input read, with the noise in the frames the map is built from (drive_clean: false) and without (true).
-The seed 0 pointgoal teacher (checkpoints/runs/train-goal-seed0/teacher-pointgoal.pt, shipped when this ran) drives 4 goal-train episodes of up to 250 steps each way.
+The seed 0 pointgoal teacher (checkpoints/runs/train-goal-seed0/teacher-pointgoal.pt, shipped when this ran) drives
+4 goal-train episodes of up to 250 steps each way.
 
     python results/probe_collection_noise.py   # writes results/probe_collection_noise.json
 """
@@ -13,7 +14,8 @@ import numpy as np
 from depthnav.config.distill import load_distill_config
 from depthnav.rl.distill import _env, _load_teacher, _teacher
 
-base = load_distill_config("curricula/student-pointgoal.yaml", ["teacher=checkpoints/runs/train-goal-seed0/teacher-pointgoal.pt"])
+base = load_distill_config("curricula/student-pointgoal.yaml",
+                           ["teacher=checkpoints/runs/train-goal-seed0/teacher-pointgoal.pt"])  # the seed 0 draw
 payload = _load_teacher(base)
 out = {}
 for clean in (False, True):

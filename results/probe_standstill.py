@@ -1,4 +1,5 @@
-"""Probe (issue 36): where the seed 0 pointgoal student (shipped when this ran) stands still, what does its teacher label, and where is the goal?
+"""Probe (issue 36): where the seed 0 pointgoal student (shipped when this ran) stands still, what does its teacher
+label, and where is the goal?
 
 The student drives its own DAgger collection on goal-validation worlds (teacher share 0, behind its stop and arc
 check, the training noise off as in evaluation) and every frame is labelled with the teacher's action on the same
@@ -17,9 +18,10 @@ from depthnav.config.distill import load_distill_config
 from depthnav.rl import checkpoint as ckpt
 from depthnav.rl.distill import _collect, _load_teacher
 
-config = load_distill_config(Path("curricula/student-pointgoal.yaml"),
-                             ["worlds=[procedural:goal-validation]", "preprocess.noise=false", "teacher=checkpoints/runs/train-goal-seed0/teacher-pointgoal.pt"], seed=0)
-student, student_cfg = ckpt.policy_from(ckpt.load(Path("checkpoints/runs/train-goal-seed0/pointgoal.pt")), Path("checkpoints/runs/train-goal-seed0/pointgoal.pt"))
+DRAW = Path("checkpoints/runs/train-goal-seed0")  # the seed 0 draw, shipped when this ran
+config = load_distill_config(Path("curricula/student-pointgoal.yaml"), ["worlds=[procedural:goal-validation]",
+                             "preprocess.noise=false", f"teacher={DRAW / 'teacher-pointgoal.pt'}"], seed=0)
+student, student_cfg = ckpt.policy_from(ckpt.load(DRAW / "pointgoal.pt"), DRAW / "pointgoal.pt")
 state = {"shape": tuple(student.input_shape), "weights": student.state_dict()}
 obs, labels, stats = _collect((config, _load_teacher(config), state, 0.0, int(sys.argv[1]), int(sys.argv[2])))
 mine = np.stack([student.act_one(o.astype(np.float32)) for o in obs])

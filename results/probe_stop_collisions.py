@@ -5,8 +5,9 @@ collision, reads the last steps: the policy's own command, the executed one, and
 (the stop ahead, its arc check, the last resort), from the stop's counters.
 
     python results/probe_stop_collisions.py CHECKPOINT WORLD EPISODES SEED [--set KEY=VALUE ...]
-    # checkpoints/runs/train-goal-seed0/pointgoal.pt (shipped then) procedural:goal-validation 200 60 gave results/probe_stop_collisions.json,
-    # the same file, corridor 100 500 results/probe_stop_collisions_corridor.json (written to runs/, then copied)
+    # checkpoints/runs/train-goal-seed0/pointgoal.pt (shipped then) --set safety.near_m=0:
+    # procedural:goal-validation 200 60 gave results/probe_stop_collisions.json,
+    # corridor 100 500 results/probe_stop_collisions_corridor.json (written to runs/, then copied)
 """
 import json
 import sys

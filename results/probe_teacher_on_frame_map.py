@@ -1,5 +1,5 @@
-"""How far the pointgoal student's map limits it: the seed 0 pointgoal teacher (shipped when this ran) driving goal-validation with its goal
-input and map sectors from the goal map of the depth frames (what its student reads, and what its labels in
+"""How far the pointgoal student's map limits it: the seed 0 pointgoal teacher (shipped when this ran) driving
+goal-validation with its goal input and map sectors from the goal map of the depth frames (what its student reads, and what its labels in
 collection read), against its own range-ray map. The same 200 episodes as its eval (seed 60, fast, 180 s, no stop).
 `--perfect`: the frames without the D455's artefacts (no noise, no holes), so what is left is the map's own rule.
 `--mixed-step S`: the map ignores mixed pixels (observation.goal_map_mixed_step S: a frame pixel whose depth lies
@@ -36,7 +36,8 @@ from depthnav.sim.camera import contract_camera
 VARIANT = os.environ.get("PROBE_MIXED", "")
 MIXED_STEP = float(sys.argv[sys.argv.index("--mixed-step") + 1]) if "--mixed-step" in sys.argv else 0.0
 PERFECT = "--perfect" in sys.argv
-CONFIG = load_distill_config("curricula/student-pointgoal.yaml", ["teacher=checkpoints/runs/train-goal-seed0/teacher-pointgoal.pt"])
+CONFIG = load_distill_config("curricula/student-pointgoal.yaml",
+                             ["teacher=checkpoints/runs/train-goal-seed0/teacher-pointgoal.pt"])  # the seed 0 draw
 if VARIANT:
     _both_axes, _camera = goalmap.mixed_pixels, contract_camera(CONFIG.camera)
     _floor = floor_depth(pipeline_params(CONFIG.camera, CONFIG.preprocess), _camera["height"], _camera["vfov_deg"],
