@@ -80,15 +80,37 @@ endif
 # checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the best of the student's
 # three rounds on 200 goal-validation episodes behind the safety stop, arc check and last resort is
 # runs/pointgoal.pt. Every part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
+# GOAL_TEACHERS=3 (a candidate, docs/results.md section 10) trains teachers SEED..SEED+2 and keeps the one whose
+# round-0 student (its teacher-driven collection and fit) does best on the pick's episodes: round 0 ranked the three
+# draws as their picks did, the teachers' own success did not. GOAL_TEACHER_SET varies the teachers, e.g.
+# `--set stages.1.max_steps=1000000` (a 1.0 M-step goals stage: ~20 min a teacher here).
 GOAL_PICK := --world procedural:goal-validation --episodes 200 --seed 60 --sim fast --workers 2
 # the pointgoal file's safety: the stop and arc check, and the last resort on creeps and slow arcs (docs/model.md)
 GOAL_SAFETY := $(STOP) --set safety.near_m=0.25 --set safety.near_creep_m_s=0.1
+GOAL_TEACHERS ?= 1
+GOAL_TEACHER_SET ?=
+GOAL_TEACHER_SEEDS := $(shell seq $(SEED) $$(($(SEED) + $(GOAL_TEACHERS) - 1)))
 train-goal: $(STAMP)
-	if ! grep -qs '"finished": true' $(RUNS)/teacher-pointgoal-seed$(SEED)/summary.json; then \
-		if test -d $(RUNS)/teacher-pointgoal-seed$(SEED); then $(BIN)/depthnav resume $(RUNS)/teacher-pointgoal-seed$(SEED) || exit 1; \
-		else $(BIN)/depthnav train curricula/teacher-pointgoal.yaml --seed $(SEED) --run-dir $(RUNS)/teacher-pointgoal-seed$(SEED) || exit 1; fi; \
-	fi
+	for s in $(GOAL_TEACHER_SEEDS); do \
+		if grep -qs '"finished": true' $(RUNS)/teacher-pointgoal-seed$$s/summary.json; then continue; fi; \
+		if test -d $(RUNS)/teacher-pointgoal-seed$$s; then $(BIN)/depthnav resume $(RUNS)/teacher-pointgoal-seed$$s || exit 1; \
+		else $(BIN)/depthnav train curricula/teacher-pointgoal.yaml --seed $$s $(GOAL_TEACHER_SET) \
+			--run-dir $(RUNS)/teacher-pointgoal-seed$$s || exit 1; fi; \
+	done
+ifeq ($(GOAL_TEACHERS),1)
 	test -f $(RUNS)/teacher-pointgoal.pt || cp $(RUNS)/teacher-pointgoal-seed$(SEED)/checkpoints/latest.pt $(RUNS)/teacher-pointgoal.pt
+else
+	for s in $(GOAL_TEACHER_SEEDS); do \
+		if test -f $(RUNS)/round0-pointgoal-seed$$s/summary.json; then continue; fi; \
+		if test -f $(RUNS)/round0-pointgoal-seed$$s/config.yaml; then $(BIN)/depthnav resume $(RUNS)/round0-pointgoal-seed$$s || exit 1; \
+		else $(BIN)/depthnav distill curricula/student-pointgoal.yaml --seed $$s --set rounds=1 --set 'beta=[1.0]' \
+			--run-dir $(RUNS)/round0-pointgoal-seed$$s --teacher $(RUNS)/teacher-pointgoal-seed$$s/checkpoints/latest.pt || exit 1; fi; \
+	done
+	test -f $(RUNS)/pick-teacher-pointgoal.json || $(BIN)/depthnav pick $(foreach s,$(GOAL_TEACHER_SEEDS),$(RUNS)/round0-pointgoal-seed$(s)/rounds/round0.pt) \
+		--out $(RUNS)/round0-pointgoal.pt $(GOAL_PICK) $(GOAL_SAFETY) --json $(RUNS)/pick-teacher-pointgoal.json
+	test -f $(RUNS)/teacher-pointgoal.pt || cp $$($(BIN)/python -c "import json; print(json.load(open('$(RUNS)/pick-teacher-pointgoal.json'))['picked'])" \
+		| sed 's|round0-pointgoal-seed\([0-9]*\)/rounds/round0.pt|teacher-pointgoal-seed\1/checkpoints/latest.pt|') $(RUNS)/teacher-pointgoal.pt
+endif
 	if ! test -f $(RUNS)/student-pointgoal-seed$(SEED)/summary.json; then \
 		if test -f $(RUNS)/student-pointgoal-seed$(SEED)/config.yaml; then $(BIN)/depthnav resume $(RUNS)/student-pointgoal-seed$(SEED) || exit 1; \
 		else $(BIN)/depthnav distill curricula/student-pointgoal.yaml --seed $(SEED) --run-dir $(RUNS)/student-pointgoal-seed$(SEED) \
