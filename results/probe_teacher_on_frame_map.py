@@ -1,6 +1,7 @@
 """How far the pointgoal student's map limits it: the seed 0 pointgoal teacher (shipped when this ran) driving
-goal-validation with its goal input and map sectors from the goal map of the depth frames (what its student reads, and what its labels in
-collection read), against its own range-ray map. The same 200 episodes as its eval (seed 60, fast, 180 s, no stop).
+goal-validation with its goal input and map sectors from the goal map of the depth frames (what its student reads,
+and what its labels in collection read), against its own range-ray map. The same 200 episodes as its eval (seed
+60, fast, 180 s, no stop).
 `--perfect`: the frames without the D455's artefacts (no noise, no holes), so what is left is the map's own rule.
 `--mixed-step S`: the map ignores mixed pixels (observation.goal_map_mixed_step S: a frame pixel whose depth lies
 strictly between its two neighbours', left and right or above and below, with a step of more than S on each side,
