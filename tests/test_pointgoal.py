@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 
 from depthnav.cli import app
 from depthnav.config.schema import ObservationConfig, OdometryConfig, TaskConfig
+from depthnav.config.strictyaml import Invalid
 from depthnav.envs.baselines import MapPlanner
 from depthnav.envs.env import DepthNavEnv
 from depthnav.envs.episodes import run_episode
@@ -85,6 +86,37 @@ def test_the_map_planner_reaches_the_goal_and_spl_counts_the_path():
     assert run_episode(env, MapPlanner(env.task), 0).spl == 0.0  # a timeout scores nothing
     env.close()
 
+
+def test_with_a_stop_radius_the_robot_stops_where_its_odometry_says_and_the_true_pose_scores_it():
+    from depthnav.sim.robot import Pose
+
+    env = DepthNavEnv("unseen", task=pointgoal(odometry=PERFECT, stop_radius_m=0.1), sim="fast")
+    _, info = env.reset(seed=4)
+    (gx, gy), spawn = info["goal"], env.robot.pose
+    still = np.zeros(2, np.float32)
+    env.robot.set_pose(Pose(gx, gy, spawn.yaw))  # truly at the goal, the odometry still at the spawn: drives on
+    env.odometry.pose = spawn
+    _, _, terminated, _, info = env.step(still)
+    assert not terminated and not info["goal_reached"] and not info["stopped"]
+    env.robot.set_pose(spawn)  # the odometry at the goal, the robot at the spawn: it stops there, a miss
+    env.odometry.pose = Pose(gx + 0.05, gy, spawn.yaw)
+    _, _, terminated, _, info = env.step(still)
+    assert terminated and info["stopped"] and not info["goal_reached"]
+    env.robot.set_pose(Pose(gx + 0.2, gy, spawn.yaw))  # both within their radii: a success
+    env.odometry.pose = Pose(gx + 0.05, gy, spawn.yaw)
+    _, _, terminated, _, info = env.step(still)
+    assert terminated and info["stopped"] and info["goal_reached"]
+    env.close()
+    # perfect odometry and the goal's own radius: the same episode as without a stop radius
+    ends = []
+    for stop in (None, 0.3):
+        env = DepthNavEnv("unseen", task=pointgoal(odometry=PERFECT, stop_radius_m=stop), sim="fast")
+        r = run_episode(env, MapPlanner(env.task), 0)
+        ends.append((r.outcome, r.steps))
+        env.close()
+    assert ends[0] == ends[1] and ends[0][0] == "success"
+    with pytest.raises(Invalid, match="pointgoal setting"):
+        TaskConfig(stop_radius_m=0.1)  # a roam task has no goal point to stop at
 
 def test_odometry_drifts_about_one_to_two_percent_of_the_distance():
     env = DepthNavEnv("unseen", task=pointgoal(), sim="fast")
@@ -213,7 +245,7 @@ def test_a_pointgoal_export_carries_the_goal_and_the_navigator_takes_it(tmp_path
     from depthnav.config.schema import RunConfig, StageConfig
     from depthnav.errors import FrameError
     from depthnav.rl import checkpoint as ckpt
-    from depthnav.rl.export import export
+    from depthnav.rl.export import STOP_RADIUS_M, export
     from depthnav.rl.policy import ActorCritic
     from depthnav.runtime.deploy import Navigator, load_frames, replay
 
@@ -224,6 +256,7 @@ def test_a_pointgoal_export_carries_the_goal_and_the_navigator_takes_it(tmp_path
     ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(policy, config))
     contract = export(tmp_path / "p.pt", tmp_path / "out", world="unseen", frames=8, int8=False)
     assert contract["goal"]["range_m"] == 10.0 and contract["goal"]["frame"].startswith("robot: x forward, y left")
+    assert contract["goal"]["stop_radius_m"] == STOP_RADIUS_M < contract["goal"]["success_radius_m"]  # the node's stop
     assert contract["parity"]["passed"]  # ONNX against torch on the Navigator's own observations, goals included
     recorded = np.load(tmp_path / "out" / "frames.npz")
     assert recorded["goals"].shape == (8, 2)

@@ -156,6 +156,11 @@ class TaskConfig:
     # is the robot's centre within goal_radius_m of it, and the episode ends there (envs/pointgoal.py)
     kind: Literal["roam", "pointgoal"] = "roam"
     goal_radius_m: float = 0.3
+    # pointgoal: None: the episode ends when the robot's centre enters the goal disk (success). A radius: the robot
+    # stops where its odometry puts the goal within stop_radius_m, as the ROS 2 node does on the robot, and the
+    # episode ends there: a success if its centre truly is inside the goal disk, else `missed` (an evaluation
+    # setting: how the robot ends a run it cannot see the truth of)
+    stop_radius_m: Optional[float] = None
     goal: Optional[tuple[float, float]] = None  # pointgoal: this goal point (x, y in metres) in every episode
     # pointgoal: goals are drawn among the world's goal points whose shortest path from the spawn is this long
     # (any reachable one if none is)
@@ -215,6 +220,10 @@ class TaskConfig:
         check(self.step_penalty >= 0, "step_penalty", f"must be >= 0, got {self.step_penalty}")
         check(0.05 <= self.goal_radius_m <= 2, "goal_radius_m", f"must be in [0.05, 2] m, got {self.goal_radius_m}")
         check(self.goal is None or self.kind == "pointgoal", "goal", "is a pointgoal setting (task.kind: pointgoal)")
+        check(self.stop_radius_m is None or self.kind == "pointgoal", "stop_radius_m",
+              "is a pointgoal setting (task.kind: pointgoal)")
+        check(self.stop_radius_m is None or 0 < self.stop_radius_m <= 2, "stop_radius_m",
+              f"must be in (0, 2] m or null, got {self.stop_radius_m}")
         lo, hi = self.goal_geodesic_m
         check(0 <= lo <= hi, "goal_geodesic_m", f"must be [lo, hi] metres with 0 <= lo <= hi, got {[lo, hi]}")
         check(self.progress_reward >= 0, "progress_reward", f"must be >= 0, got {self.progress_reward}")

@@ -97,6 +97,7 @@ class DepthNavEnv(gym.Env):
         self.trail = make_trail(self.observation) if self.pointgoal else None  # where the odometry has been
         self.goal_map = make_goal_map(self.observation) if self.pointgoal else None  # what the camera has seen
         self.goal_input: tuple[float, float] | None = None  # the goal, or the goal map's subgoal (odometry frame)
+        self.stopped = False  # task.stop_radius_m: the odometry put the goal within it this step (the episode ends)
         self.map_sectors = np.zeros(0, np.float32)  # the goal map's obstacles round the robot, if asked
         self.geodesic_m: float | None = None  # pointgoal: the shortest path from the spawn to the goal disk (SPL's l)
         self.client = p.connect(p.DIRECT) if sim == "pybullet" else None  # the fast backend needs no PyBullet
@@ -211,6 +212,7 @@ class DepthNavEnv(gym.Env):
     # -- gymnasium API -------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[np.ndarray, dict]:
         super().reset(seed=seed)
+        self.stopped = False
         self._next_world(seed)
         self._randomize_camera()
         self.world.place_obstacles(self.np_random)
@@ -279,9 +281,13 @@ class DepthNavEnv(gym.Env):
             progress = before_m - self._to_goal if math.isfinite(before_m) and math.isfinite(self._to_goal) else 0.0
             terms["progress"] = self.task.progress_reward * progress
             truncated = truncated or (not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y))
-        at_goal = not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y)
+        self.stopped = not terminated and self._odometry_arrived()
+        at_goal = not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y) and (
+            self.stopped or self.task.stop_radius_m is None)
         if at_goal and (self.pointgoal or self.task.goal_reward > 0):  # pointgoal episodes end at the goal
             terms["goal"] = self.task.goal_reward
+            terminated, truncated = True, False
+        elif self.stopped:  # stopped by odometry off the goal disk: the run is over, a miss
             terminated, truncated = True, False
         if self.task.clearance_penalty > 0 and not collision:
             terms["clearance"] = -self.task.clearance_penalty * max(0.0, 1.0 - self._gap_m() / self.task.clearance_m)
@@ -453,10 +459,18 @@ class DepthNavEnv(gym.Env):
                     best, nearest = pt[8], self.world.struck(body)
         return nearest
 
+    def _odometry_arrived(self) -> bool:
+        """task.stop_radius_m: the odometry puts the goal within it (where the robot's node stops)."""
+        if self.task.stop_radius_m is None or self.odometry is None:
+            return False
+        est = self.odometry.pose
+        return math.hypot(self.goal[0] - est.x, self.goal[1] - est.y) <= self.task.stop_radius_m
+
     def _info(self, collision: str | None, struck: tuple[str, str] | None, terms: dict[str, float]) -> dict[str, Any]:
         pose = self.robot.pose
+        reached = self.world.in_goal(pose.x, pose.y) and (self.task.stop_radius_m is None or self.stopped)
         return {"pose": (pose.x, pose.y, pose.yaw), "distance_m": self.distance, "steps": self.steps,
-                "goal_reached": self.world.in_goal(pose.x, pose.y), "collision": collision, "goal": self.goal,
+                "goal_reached": reached, "stopped": self.stopped, "collision": collision, "goal": self.goal,
                 "geodesic_m": self.geodesic_m,
                 "hit_class": struck and struck[0], "hit_surface": struck and struck[1], "reward_terms": terms,
                 "command": tuple(float(a) for a in self.last_action)}

@@ -78,6 +78,7 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         "collisions_by_class": by_class,
         "collisions_by_surface": by_surface,
         "timeout_rate": outcomes.count("timeout") / n,
+        "missed_rate": outcomes.count("missed") / n,  # task.stop_radius_m: stopped by odometry off the goal disk
         "mean_nav_time_s": float(np.mean([r.nav_time_s for r in successful])) if successful else None,
         "mean_path_length_m": float(np.mean([r.path_length_m for r in results])),
         "mean_abs_angular_velocity": float(np.mean([r.mean_abs_w for r in results])),
@@ -86,7 +87,7 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         "spl": float(np.mean([r.spl for r in results])) if results and results[0].spl is not None else None,
         "mean_geodesic_m": float(np.mean([r.geodesic_m for r in results])) if results and results[0].spl is not None else None,
         # generated worlds: outcomes per layout family (where a policy fails)
-        "by_family": {f: {o: sum(r.outcome == o for r in results if r.family == f) for o in ("success", "collision", "timeout")}
+        "by_family": {f: {o: sum(r.outcome == o for r in results if r.family == f) for o in ("success", "collision", "timeout", "missed")}
                       for f in sorted({r.family for r in results if r.family})},
         "failures": failures(results),
     }

@@ -14,7 +14,7 @@ import numpy as np  # noqa: E402
 from ..files import save_figure  # noqa: E402
 
 
-OUTCOME_COLOURS = {"success": "tab:green", "collision": "tab:red", "timeout": "tab:orange"}
+OUTCOME_COLOURS = {"success": "tab:green", "collision": "tab:red", "timeout": "tab:orange", "missed": "tab:purple"}
 
 
 def draw_map(ax, world) -> None:

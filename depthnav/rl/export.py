@@ -35,6 +35,10 @@ from ..errors import CheckpointError, ParityError, RunDirError
 from .policy import ActorCritic, DeterministicActor
 
 PARITY_TOLERANCE = 1e-5
+# Where a pointgoal robot stops: its odometry puts the goal within this (eval's --set task.stop_radius_m drives the
+# same rule). Chosen on goal-validation 200 (docs/results.md section 10): stopping at the goal disk's own 0.3 m
+# edge stops outside the true disk in 44% of runs, the odometry's error added to the edge.
+STOP_RADIUS_M = 0.1
 
 
 def prepare_folder(out: Path, force: bool) -> None:
@@ -161,7 +165,9 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
         "goal": None if config.task.kind != "pointgoal" else {
             "frame": "robot: x forward, y left, metres (from the robot's odometry)",
             "features": "min(distance / range_m, 1), cos(bearing), sin(bearing); bearing = atan2(y, x)",
-            "range_m": config.observation.goal_range_m, "success_radius_m": config.task.goal_radius_m},
+            "range_m": config.observation.goal_range_m, "success_radius_m": config.task.goal_radius_m,
+            # the robot stops (the ROS 2 node reports arrival) where its odometry puts the goal this near
+            "stop_radius_m": STOP_RADIUS_M},
         # pointgoal memory: then one plane per sector of the odometry breadcrumbs (runtime/trail.py), for which
         # Navigator.act takes the odometry pose (x, y, yaw) of every frame
         "trail": None if not config.observation.trail_sectors else {

@@ -5,8 +5,8 @@ command out on cmd_vel for every frame (TwistStamped stamped with the frame's ti
 for `watchdog_s` (on the node's clock: sim time under use_sim_time) publishes zero, as does a refused frame and the
 node's end (Ctrl-C, SIGTERM). A pointgoal export also takes the goal from goal_topic (geometry_msgs/PoseStamped in the
 odometry frame, what RViz's 2D Goal Pose sends) and the pose from odom_topic (nav_msgs/Odometry): it stops and reports
-arrival within the contract's goal radius. A status topic carries JSON: decision time p50/p99, whether the safety
-stop acts, frames driven and refused, the goal. A `reset` service (std_srvs/Empty) starts a new run: the Navigator
+arrival where the odometry puts the goal within the contract's stop radius. A status topic carries JSON: decision
+time p50/p99, whether the safety stop acts, frames driven and refused, the goal. A `reset` service (std_srvs/Empty) starts a new run: the Navigator
 forgets its recent frames (the simulator bridge calls it at every episode).
 
 Torch-free, like the runtime it wraps: rclpy, the message packages, numpy, OpenCV and ONNX Runtime.
@@ -79,7 +79,8 @@ class DriveNode:
         self.node.create_timer(1.0 / p.status_hz, self.publish_status, clock=wall)
         if self.pointgoal:
             self.node.create_timer(PENDING_S / 2, self.flush_pending, clock=wall)
-        self.radius_m = (self.nav.contract.get("goal") or {}).get("success_radius_m", 0.3)
+        goal = self.nav.contract.get("goal") or {}
+        self.radius_m = goal.get("stop_radius_m", goal.get("success_radius_m", 0.3))  # contracts before it: the edge
         self.decisions: deque[float] = deque(maxlen=200)
         self.frames = self.refused = 0
         self.last_usable = self.node.get_clock().now()
