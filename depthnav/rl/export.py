@@ -36,9 +36,10 @@ from .policy import ActorCritic, DeterministicActor
 
 PARITY_TOLERANCE = 1e-5
 # Where a pointgoal robot stops: its odometry puts the goal within this (eval's --set task.stop_radius_m drives the
-# same rule). Chosen on goal-validation 200 (docs/results.md section 10): stopping at the goal disk's own 0.3 m
-# edge stops outside the true disk in 44% of runs, the odometry's error added to the edge.
-STOP_RADIUS_M = 0.1
+# same rule). Chosen on goal-validation 200 (docs/results.md section 10), the shipped file: 0.3 m (the goal disk's
+# own edge, the odometry's error added to it) 46.0% success, 44.0% stopped outside the true disk; 0.2 m 66.5%
+# (19.5%); 0.1 m 64.0% (9.5%, but 21.0% timeouts: the policy circles a point it is not trained to stop on)
+STOP_RADIUS_M = 0.2
 
 
 def prepare_folder(out: Path, force: bool) -> None:
