@@ -282,8 +282,7 @@ class DepthNavEnv(gym.Env):
             terms["progress"] = self.task.progress_reward * progress
             truncated = truncated or (not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y))
         self.stopped = not terminated and self._odometry_arrived()
-        at_goal = not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y) and (
-            self.stopped or self.task.stop_radius_m is None)
+        at_goal = not terminated and self._goal_reached()
         if at_goal and (self.pointgoal or self.task.goal_reward > 0):  # pointgoal episodes end at the goal
             terms["goal"] = self.task.goal_reward
             terminated, truncated = True, False
@@ -459,6 +458,11 @@ class DepthNavEnv(gym.Env):
                     best, nearest = pt[8], self.world.struck(body)
         return nearest
 
+    def _goal_reached(self) -> bool:
+        """The robot's centre in the goal disk (with task.stop_radius_m: and stopped there by its odometry)."""
+        pose = self.robot.pose
+        return self.world.in_goal(pose.x, pose.y) and (self.task.stop_radius_m is None or self.stopped)
+
     def _odometry_arrived(self) -> bool:
         """task.stop_radius_m: the odometry puts the goal within it (where the robot's node stops)."""
         if self.task.stop_radius_m is None or self.odometry is None:
@@ -468,9 +472,8 @@ class DepthNavEnv(gym.Env):
 
     def _info(self, collision: str | None, struck: tuple[str, str] | None, terms: dict[str, float]) -> dict[str, Any]:
         pose = self.robot.pose
-        reached = self.world.in_goal(pose.x, pose.y) and (self.task.stop_radius_m is None or self.stopped)
         return {"pose": (pose.x, pose.y, pose.yaw), "distance_m": self.distance, "steps": self.steps,
-                "goal_reached": reached, "stopped": self.stopped, "collision": collision, "goal": self.goal,
+                "goal_reached": self._goal_reached(), "stopped": self.stopped, "collision": collision, "goal": self.goal,
                 "geodesic_m": self.geodesic_m,
                 "hit_class": struck and struck[0], "hit_surface": struck and struck[1], "reward_terms": terms,
                 "command": tuple(float(a) for a in self.last_action)}
