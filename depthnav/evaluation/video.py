@@ -27,7 +27,7 @@ class EpisodeRecorder:
         self.path.append(info["pose"][:2])
         if len(self.frames) < self.max_frames:
             self.frames.append(self._frame(env, obs, info))
-        if info["collision"] or info["goal_reached"] or info["steps"] >= env.task.max_episode_steps:
+        if info["collision"] or info["goal_reached"] or info["stopped"] or info["steps"] >= env.task.max_episode_steps:
             self.done = True
 
     def _frame(self, env, obs: np.ndarray, info: dict) -> np.ndarray:
