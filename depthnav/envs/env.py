@@ -473,8 +473,8 @@ class DepthNavEnv(gym.Env):
     def _info(self, collision: str | None, struck: tuple[str, str] | None, terms: dict[str, float]) -> dict[str, Any]:
         pose = self.robot.pose
         return {"pose": (pose.x, pose.y, pose.yaw), "distance_m": self.distance, "steps": self.steps,
-                "goal_reached": self._goal_reached(), "stopped": self.stopped, "collision": collision, "goal": self.goal,
-                "geodesic_m": self.geodesic_m,
+                "goal_reached": self._goal_reached(), "stopped": self.stopped, "collision": collision,
+                "goal": self.goal, "geodesic_m": self.geodesic_m,
                 "hit_class": struck and struck[0], "hit_surface": struck and struck[1], "reward_terms": terms,
                 "command": tuple(float(a) for a in self.last_action)}
 

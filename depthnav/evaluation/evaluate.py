@@ -87,7 +87,8 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         "spl": float(np.mean([r.spl for r in results])) if results and results[0].spl is not None else None,
         "mean_geodesic_m": float(np.mean([r.geodesic_m for r in results])) if results and results[0].spl is not None else None,
         # generated worlds: outcomes per layout family (where a policy fails)
-        "by_family": {f: {o: sum(r.outcome == o for r in results if r.family == f) for o in ("success", "collision", "timeout", "missed")}
+        "by_family": {f: {o: sum(r.outcome == o for r in results if r.family == f)
+                          for o in ("success", "collision", "timeout", "missed")}
                       for f in sorted({r.family for r in results if r.family})},
         "failures": failures(results),
     }
