@@ -8,7 +8,7 @@ odometry" once its estimate came within the goal radius of the goal: a robot tol
 arrival) would have stopped. For each outcome: how many arrived by odometry, and the true distance to the goal
 then; and the odometry's error when the episode ended.
 
-    python results/probe_drift_at_goal.py CHECKPOINT WORLD EPISODES SEED [--planner] [--set KEY=VALUE ...]
+    python results/probe_drift_at_goal.py CHECKPOINT WORLD EPISODES SEED [--planner] [--set KEY=VALUE ...] [--out FILE]
     # checkpoints/pointgoal.pt procedural:goal-validation 200 60 gave results/probe_drift_at_goal.json
     # (written to runs/, then copied)
 """
@@ -26,7 +26,9 @@ from depthnav.rl import checkpoint as ckpt
 
 path, world, episodes, seed = Path(sys.argv[1]), sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
 planner = "--planner" in sys.argv[5:]
-overrides = ["task.kind=pointgoal", *(a for a in sys.argv[5:] if a not in ("--set", "--planner"))]
+args = sys.argv[5:]
+out = Path(args.pop(args.index("--out") + 1)) if "--out" in args else None  # default: runs/probe_drift_at_goal_*.json
+overrides = ["task.kind=pointgoal", *(a for a in args if a not in ("--set", "--planner", "--out"))]
 policy, config = ckpt.policy_from(ckpt.load(path), path)
 config = override(config, overrides)
 spec = eval_spec(config, world, 180.0, "fast")
@@ -38,12 +40,12 @@ for i in range(episodes):
     seen = {"arrived_true_m": None}
 
     def watch(env, obs, info):
-        est, goal = env.odometry.pose, env.goal
+        est, goal = env.estimate, env.goal  # the pose the robot believes: odometry, or aligned on its map
         if seen["arrived_true_m"] is None and math.hypot(goal[0] - est.x, goal[1] - est.y) <= radius:
             seen["arrived_true_m"] = math.hypot(goal[0] - env.robot.pose.x, goal[1] - env.robot.pose.y)
 
     r = run_episode(env, controller, seed + i, on_step=watch)
-    est, true = env.odometry.pose, env.robot.pose
+    est, true = env.estimate, env.robot.pose
     rows.append({"seed": seed + i, "outcome": r.outcome, "path_m": round(r.path_length_m, 2),
                  "geodesic_m": round(r.geodesic_m, 2), "error_m": round(math.hypot(est.x - true.x, est.y - true.y), 3),
                  "arrived_true_m": None if seen["arrived_true_m"] is None else round(seen["arrived_true_m"], 3)})
@@ -65,6 +67,6 @@ report = {"checkpoint": str(path), "controller": "map" if planner else "learned"
           "per_episode": rows}
 print(json.dumps({k: v for k, v in report.items() if k != "per_episode"}, indent=2))
 name = f"{'planner' if planner else path.stem}_{world.replace(':', '_')}_{seed}"
-out = Path("runs") / f"probe_drift_at_goal_{name}.json"
+out = out or Path("runs") / f"probe_drift_at_goal_{name}.json"
 out.write_text(json.dumps(report, indent=2) + "\n")
 print("written", out)

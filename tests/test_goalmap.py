@@ -112,9 +112,9 @@ def test_a_mixed_pixel_at_an_obstacles_edge_is_no_obstacle_and_the_obstacle_stay
     mixed = mixed_pixels(depth, 0.1)
     assert mixed[box, 30].sum() >= 3 and not mixed[box, 20:30].any()
     rays = {step: frame_rays(depth, mapper.floor, mapper.ground, 3.0, mapper.fraction, step) for step in (0.0, 0.1)}
-    _, free, hit = rays[0.0]
+    _, free, hit, _ = rays[0.0]
     assert hit[30] and free[30] < 1.5  # the phantom: an obstacle ~1.2 m out where the floor runs on
-    _, free, hit = rays[0.1]
+    _, free, hit, _ = rays[0.1]
     assert not hit[30] and hit[20:30].all() and np.allclose(free[20:30], rays[0.0][1][20:30])
     assert not hit[40:].any()
 
@@ -122,7 +122,8 @@ def test_a_mixed_pixel_at_an_obstacles_edge_is_no_obstacle_and_the_obstacle_stay
 @pytest.mark.parametrize("kind", ["depth", "ranges"])
 def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
     obs_cfg = ObservationConfig(kind=kind, action_planes=kind == "depth", goal_map_lookahead_m=1.5,
-                                goal_map_sectors=8, range_encoding="inverse_depth", goal_map_mixed_step=0.1)
+                                goal_map_sectors=8, range_encoding="inverse_depth", goal_map_mixed_step=0.1,
+                                goal_map_align=kind == "depth")  # a depth env also aligns its frames
     task = TaskConfig(kind="pointgoal", odometry=PERFECT, goal_geodesic_m=(6.0, 15.0))
     a = DepthNavEnv("procedural:goal-train", task=task, sim="fast", observation=obs_cfg)
     a.reset(seed=3)
@@ -150,14 +151,17 @@ def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
         ob, rb, *_ = b.step(act)
         assert np.array_equal(oa, ob) and ra == rb
     assert np.array_equal(a.goal_map.logodds, b.goal_map.logodds)
+    if kind == "depth":
+        assert a.aligner.offset == b.aligner.offset and a.estimate == b.estimate
     a.close()
     b.close()
 
 
-@pytest.mark.parametrize("mixed_step", [0.0, 0.1])
-def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_path, mixed_step):
+@pytest.mark.parametrize("mixed_step,align", [(0.0, False), (0.1, True)])
+def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_path, mixed_step, align):
     """The export's parity runs the Navigator on the raw frames with the goals and odometry poses the env had;
-    its goal planes equal the env's, so the map it builds from the frames plans the same subgoals."""
+    its goal planes equal the env's, so the map it builds from the frames plans the same subgoals (and, aligning
+    its frames to the map, corrects the odometry as the env does)."""
     import torch
 
     from depthnav.config.schema import RunConfig, StageConfig
@@ -168,7 +172,7 @@ def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_p
     from depthnav.runtime.deploy import Navigator, load_frames
 
     obs_cfg = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5, goal_map_sectors=8,
-                                goal_map_mixed_step=mixed_step)
+                                goal_map_mixed_step=mixed_step, goal_map_align=align)
     task = TaskConfig(kind="pointgoal", goal_geodesic_m=(6.0, 15.0))
     config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=task, observation=obs_cfg)
     torch.manual_seed(1)
@@ -176,6 +180,7 @@ def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_p
     contract = export(tmp_path / "p.pt", tmp_path / "out", world="unseen", frames=40, int8=False)
     assert contract["goal_map"]["lookahead_m"] == 1.5 and contract["parity"]["passed"]
     assert contract["goal_map"]["mixed_step"] == Navigator.from_export(tmp_path / "out").mapper.mixed_step == mixed_step
+    assert contract["goal_map"]["align"] == bool(Navigator.from_export(tmp_path / "out").mapper.aligner) == align
     frames, goals, poses = load_frames(tmp_path / "out" / "frames.npz")
     with pytest.raises(FrameError, match="odometry pose"):
         Navigator.from_export(tmp_path / "out").act(frames[0], tuple(goals[0]))
@@ -194,8 +199,10 @@ def test_a_goal_map_policy_exports_and_the_navigator_plans_as_the_env_does(tmp_p
     for i in range(len(frames)):
         nav.act(frames[i], tuple(goals[i]), tuple(poses[i]))
         assert np.allclose(nav.last_observation[0, -11:, 0, 0], obs[-11:, 0, 0], atol=2e-3), i  # goal, sectors
+        assert np.allclose(nav.pose_on_map, (env.estimate.x, env.estimate.y, env.estimate.yaw), atol=1e-3), i
         action = policy.act(torch.from_numpy(obs[None]), deterministic=True)[0][0].numpy()
         obs, _, terminated, truncated, _ = env.step(action)
         if terminated or truncated:
             break
+    assert (env.aligner is not None and env.aligner.offset != (0.0, 0.0, 0.0)) == align  # frames moved the pose
     env.close()

@@ -285,6 +285,9 @@ class ObservationConfig:
     # is behind it on the robot; in simulation it mostly drops the far floor's rows, which the direct render samples
     # half a row low (camera.pixel_centres) and which filled the frames' map with phantom obstacles; 0: off
     goal_map_mixed_step: float = 0.0
+    # a depth env's map corrects the odometry: each frame's obstacles are aligned to what the map has seen
+    # (runtime/localize.py), and the goal, the way and the stop are read from the corrected pose
+    goal_map_align: bool = False
 
     def __post_init__(self) -> None:
         check(0 <= self.goal_map_lookahead_m <= 5, "goal_map_lookahead_m",
@@ -295,6 +298,8 @@ class ObservationConfig:
               "reads the goal map: it needs goal_map_lookahead_m > 0")
         check(0 <= self.goal_map_mixed_step <= 1, "goal_map_mixed_step",
               f"must be in [0, 1] (a fraction; 0: off), got {self.goal_map_mixed_step}")
+        check(not self.goal_map_align or self.goal_map_lookahead_m > 0, "goal_map_align",
+              "aligns frames to the goal map: it needs goal_map_lookahead_m > 0")
         check(1 <= self.goal_map_replan_steps <= 50, "goal_map_replan_steps",
               f"must be in [1, 50] steps, got {self.goal_map_replan_steps}")
         check(1 <= self.goal_range_m <= 100, "goal_range_m", f"must be in [1, 100] m, got {self.goal_range_m}")

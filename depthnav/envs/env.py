@@ -28,7 +28,7 @@ camera and contact checks for the ray-casting backend (sim/fastsim.py); everythi
 from __future__ import annotations
 
 import math
-from dataclasses import replace
+from dataclasses import astuple, replace
 from typing import Any
 
 import gymnasium as gym
@@ -38,10 +38,11 @@ from ..config.schema import CameraConfig, GeneratorConfig, ObservationConfig, Pr
 from ..config.world_names import is_training, split_of
 from ..errors import ConfigError
 from ..runtime.goalmap import FrameMapper
+from ..runtime.localize import on_map
 from ..runtime.history import History, TurnMemory, scaled_command, with_action_planes, with_planes
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..runtime.safety import floor_depth
-from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size
+from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size, sample_shift
 from ..sim.fastsim import FastCamera, FastRobot, nearest_hit
 from ..sim.quiet_pybullet import p
 from ..sim.ranges import RangeSensor
@@ -98,6 +99,7 @@ class DepthNavEnv(gym.Env):
         self.goal_map = make_goal_map(self.observation) if self.pointgoal else None  # what the camera has seen
         self.goal_input: tuple[float, float] | None = None  # the goal, or the goal map's subgoal (odometry frame)
         self.stopped = False  # task.stop_radius_m: the odometry put the goal within it this step (the episode ends)
+        self.estimate: Pose | None = None  # pointgoal: where the robot believes it is (odometry, or aligned on its map)
         self.map_sectors = np.zeros(0, np.float32)  # the goal map's obstacles round the robot, if asked
         self.geodesic_m: float | None = None  # pointgoal: the shortest path from the spawn to the goal disk (SPL's l)
         self.client = p.connect(p.DIRECT) if sim == "pybullet" else None  # the fast backend needs no PyBullet
@@ -107,9 +109,11 @@ class DepthNavEnv(gym.Env):
         self._build(generate(self.generator, self.split, 0) if self.split else load_world_spec(world))
         self.pipeline = Pipeline(pipeline_params(self.camera_config, self.preprocess_config))
         self.range_sensor = RangeSensor(self.observation, self.camera_config)
+        self.frame_mapper: FrameMapper | None = None
         if self.goal_map and self.observation.kind == "depth":  # the map from the frames, as on the robot
             self.frame_mapper = FrameMapper(self.goal_map, self.pipeline.params, contract_camera(self.camera_config),
-                                            self.observation.goal_map_mixed_step)
+                                            self.observation.goal_map_mixed_step, self.observation.goal_map_align,
+                                            sample_shift(self.camera_config))
         obs_cfg = self.observation
         self.history = History(obs_cfg.history, obs_cfg.history_stride)
         # privileged=True (distillation) keeps the teacher's stacked observation beside a depth env's own
@@ -229,7 +233,7 @@ class DepthNavEnv(gym.Env):
                 self.trail.reset()
                 self.trail.update(self.odometry.pose.x, self.odometry.pose.y)
             if self.goal_map:
-                self.goal_map.reset(self.odometry.pose.x, self.odometry.pose.y)
+                (self.frame_mapper or self.goal_map).reset(self.odometry.pose.x, self.odometry.pose.y)
         self.steps, self.distance = 0, 0.0
         self.last_action = np.zeros(2, np.float32)
         self.turns.reset()
@@ -341,7 +345,7 @@ class DepthNavEnv(gym.Env):
     def goal_features(self) -> np.ndarray:
         """Pointgoal: the goal as the policy observes it, from the drifting odometry (pointgoal.py), then the
         trail's sectors if it has one (runtime/trail.py), then the goal map's sectors if asked (runtime/goalmap.py)."""
-        goal = goal_features(self.goal_input, self.odometry.pose, self.observation)
+        goal = goal_features(self.goal_input, self.estimate, self.observation)
         pose = self.odometry.pose
         trail = [self.trail.features(pose.x, pose.y, pose.yaw)] if self.trail else []
         return np.concatenate([goal, *trail, self.map_sectors])
@@ -367,13 +371,14 @@ class DepthNavEnv(gym.Env):
 
     def _aim(self, ranges: np.ndarray | None = None, frame: np.ndarray | None = None) -> None:
         """Pointgoal: what the goal input points at this step: the goal, or with a goal map the subgoal on the map
-        this step's view (a teacher's ranges, else the frame) has added to, all from the odometry estimate."""
-        pose = self.odometry.pose
+        this step's view (a teacher's ranges, else the frame) has added to, all from the pose estimate: the odometry,
+        or with goal_map_align the odometry aligned on the map (runtime/localize.py)."""
+        pose = self.estimate = self.odometry.pose
         if not self.goal_map:
             self.goal_input = self.goal
             return
         if frame is not None:
-            self.frame_mapper.update(frame, pose.x, pose.y, pose.yaw)
+            pose = self.estimate = Pose(*self.frame_mapper.update(frame, pose.x, pose.y, pose.yaw))
         else:
             sensor = self.range_sensor
             self.goal_map.add_view(pose.x, pose.y, pose.yaw, sensor.mount_forward, sensor.angles,
@@ -400,6 +405,11 @@ class DepthNavEnv(gym.Env):
         if len(self.turns):
             stacked = with_planes(stacked, self.turns.features())
         return with_planes(stacked, self.goal_features()) if self.pointgoal else stacked
+
+    @property
+    def aligner(self):
+        """The frames' aligner that corrects the odometry on the goal map (observation.goal_map_align), or None."""
+        return self.frame_mapper.aligner if self.frame_mapper else None
 
     def remaining_m(self) -> float:
         """Pointgoal: the shortest path left from here to the goal disk (inf where the grown map has none)."""
@@ -464,10 +474,10 @@ class DepthNavEnv(gym.Env):
         return self.world.in_goal(pose.x, pose.y) and (self.task.stop_radius_m is None or self.stopped)
 
     def _odometry_arrived(self) -> bool:
-        """task.stop_radius_m: the odometry puts the goal within it (where the robot's node stops)."""
-        if self.task.stop_radius_m is None or self.odometry is None:
+        """task.stop_radius_m: the pose estimate puts the goal within it (where the robot's node stops)."""
+        if self.task.stop_radius_m is None or self.estimate is None:
             return False
-        est = self.odometry.pose
+        est = self.estimate
         return math.hypot(self.goal[0] - est.x, self.goal[1] - est.y) <= self.task.stop_radius_m
 
     def _info(self, collision: str | None, struck: tuple[str, str] | None, terms: dict[str, float]) -> dict[str, Any]:
@@ -494,6 +504,7 @@ class DepthNavEnv(gym.Env):
                                                              "odometry": _stringify(self.odometry.get_state()),
                                                              "trail": self.trail.get_state() if self.trail else None,
                                                              "goal_map": self.goal_map.get_state() if self.goal_map else None,
+                                                             "aligner": self.aligner.get_state() if self.aligner else None,
                                                              "goal_input": [float(v) for v in self.goal_input],
                                                              "map_sectors": self.map_sectors.tolist()}}
 
@@ -511,8 +522,12 @@ class DepthNavEnv(gym.Env):
             self.odometry.set_state(_unstringify(saved["odometry"]))
             if self.trail:
                 self.trail.set_state(saved["trail"])
+            self.estimate = self.odometry.pose
             if self.goal_map:
                 self.goal_map.set_state(saved["goal_map"])
+            if self.aligner:
+                self.aligner.set_state(saved["aligner"])
+                self.estimate = Pose(*on_map(self.aligner.offset, *astuple(self.estimate)))
             self.goal_input = tuple(saved.get("goal_input", self.goal))
             self.map_sectors = np.array(saved.get("map_sectors", []), np.float32)
         self.robot.set_pose(Pose(*state["pose"]))

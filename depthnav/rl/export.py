@@ -181,6 +181,9 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
             "replan_steps": config.observation.goal_map_replan_steps, "frame": "odometry: x, y metres, yaw radians",
             # frame pixels ignored as mixed (goalmap.mixed_pixels): this step on each side; 0: none
             "mixed_step": config.observation.goal_map_mixed_step,
+            # each frame's obstacles aligned to the frames before: the pose on the map corrects the odometry's
+            # drift (runtime/localize.py); the goal, the way and the stop are read from it
+            "align": config.observation.goal_map_align,
             # then one plane per sector round the robot (after the trail's): its nearest obstacle on the map
             "sectors": config.observation.goal_map_sectors},
         # a turn in place while obstacle pixels ahead read nearer than stop_m (runtime/safety.py); 0: off. The arc

@@ -140,7 +140,7 @@ class DriveNode:
         try:
             frame = depth_mm(msg)
             goal = self.robot_goal()
-            if goal is not None and math.hypot(*goal) <= self.radius_m:
+            if goal is not None and math.hypot(*self.nav.goal_seen(goal, self.odom[1:])) <= self.radius_m:
                 if not self.arrived:
                     self.node.get_logger().info(f"arrived: {math.hypot(*goal):.2f} m from the goal")
                 self.arrived = True

@@ -29,6 +29,7 @@ import onnxruntime as ort
 
 from ..errors import FrameError, RunDirError, not_a_file
 from .goalmap import FrameMapper, GoalMap
+from .localize import on_map
 from .history import History, TurnMemory, goal_features, goal_in_robot_frame, with_action_planes, with_planes
 from .preprocess import Pipeline, PipelineParams, gray_table
 from .safety import SafetyStop
@@ -96,9 +97,12 @@ class Navigator:
         goal_map = contract.get("goal_map")  # pointgoal memory: the goal's planes point down the way on a map
         self.mapper = FrameMapper(GoalMap(goal_map["lookahead_m"], reach_m=goal_map["reach_m"],
                                           replan_steps=goal_map["replan_steps"]), q, contract["camera"],
-                                  goal_map.get("mixed_step", 0.0)) if goal_map else None  # contracts before it: 0
+                                  goal_map.get("mixed_step", 0.0), goal_map.get("align", False)
+                                  ) if goal_map else None  # contracts before them: no mixed pixels, no alignment
         self.map_sectors = (goal_map or {}).get("sectors", 0)  # the map's obstacles round the robot, as planes
         self.mapped = False  # the map starts at the run's first pose
+        self.pose_on_map: tuple[float, float, float] | None = None  # the last frame's pose on the map (aligned)
+        self.goal_on_map: tuple[tuple[float, float], tuple[float, float]] | None = None  # (odometry, map) of the goal
         self.command = np.zeros(2, np.float32)  # the last (v, w) returned: the robot stands still at the start
         self.last_observation: np.ndarray | None = None
         self.safety = safety_stop(contract, q)
@@ -117,6 +121,7 @@ class Navigator:
         if self.trail:
             self.trail.reset()
         self.mapped = False
+        self.pose_on_map = self.goal_on_map = None
 
     @property
     def needs_pose(self) -> bool:
@@ -158,22 +163,43 @@ class Navigator:
                 self.trail.update(pose[0], pose[1])
                 values = np.concatenate([values, self.trail.features(*pose)])
             if self.map_sectors:
-                values = np.concatenate([values, self.mapper.map.sectors(*pose, self.map_sectors)])
+                values = np.concatenate([values, self.mapper.map.sectors(*self.pose_on_map, self.map_sectors)])
             stacked = with_planes(stacked, values)
         return stacked[None]
 
     def _subgoal(self, frame: np.ndarray, goal: tuple[float, float], pose: tuple[float, float, float]
                  ) -> tuple[float, float]:
         """The goal map's point down the way to `goal` (robot frame), after adding the newest preprocessed frame
-        seen from the odometry `pose`; in the robot frame."""
+        seen from the odometry `pose`; in the robot frame, seen from the pose on the map (the odometry's, or with
+        the contract's goal_map.align the odometry's aligned to the frames before, runtime/localize.py)."""
         x, y, yaw = pose
         if not self.mapped:
-            self.mapper.map.reset(x, y)
+            self.mapper.reset(x, y)
             self.mapped = True
-        self.mapper.update(frame, x, y, yaw)
+        target = self._goal_on_map(goal, pose)  # before this frame moves the pose on the map
+        self.pose_on_map = self.mapper.update(frame, x, y, yaw)
+        mx, my, myaw = self.pose_on_map
+        return goal_in_robot_frame(self.mapper.map.subgoal(target, mx, my), mx, my, myaw)
+
+    def _goal_on_map(self, goal: tuple[float, float], pose: tuple[float, float, float]) -> tuple[float, float]:
+        """Where a goal (robot frame, from the odometry `pose`) lies on the map: fixed when it is first seen (a new
+        goal point in the odometry frame), so the alignment moves the robot on the map, not its goal."""
+        x, y, yaw = pose
         c, s = np.cos(yaw), np.sin(yaw)
-        target = (x + c * goal[0] - s * goal[1], y + s * goal[0] + c * goal[1])  # the goal in the odometry frame
-        return goal_in_robot_frame(self.mapper.map.subgoal(target, x, y), x, y, yaw)
+        odometry = (float(x + c * goal[0] - s * goal[1]), float(y + s * goal[0] + c * goal[1]))
+        if self.goal_on_map is None or np.hypot(*np.subtract(odometry, self.goal_on_map[0])) > 1e-6:
+            offset = self.mapper.aligner.offset if self.mapper.aligner else (0.0, 0.0, 0.0)
+            self.goal_on_map = (odometry, on_map(offset, *odometry, 0.0)[:2])
+        return self.goal_on_map[1]
+
+    def goal_seen(self, goal: tuple[float, float], pose: tuple[float, float, float]) -> tuple[float, float]:
+        """A goal (robot frame, from the odometry `pose`) as the policy's pose on its map sees it, where the ROS 2
+        node decides it has arrived: the goal itself without an aligning map (or before the map's first frame)."""
+        if not (self.mapper and self.mapper.aligner and self.mapped):
+            return goal
+        offset = self.mapper.aligner.offset
+        mx, my, myaw = on_map(offset, *pose)
+        return goal_in_robot_frame(self._goal_on_map(goal, pose), mx, my, myaw)
 
     def act(self, frame: np.ndarray, goal: tuple[float, float] | None = None,
             pose: tuple[float, float, float] | None = None) -> tuple[float, float]:

@@ -19,6 +19,8 @@ import math
 import cv2
 import numpy as np
 
+from .localize import MapAligner, obstacle_points
+
 HIT, MISS, LIMIT = 1.0, 0.4, 3.0  # log-odds per frame: an obstacle seen, the floor seen; the clip
 # the way keeps to the middle of a passage: a cell NEAR_M from the grown map costs 1, at its edge 1 + NEAR_COST
 # (the map planner's rule, 2 falling off over ~0.1 m, led the depthmap baseline to 80% collisions of 30 episodes,
@@ -30,6 +32,7 @@ PLAN_MARGIN_M = 3.0  # the plan's window: the box round robot and goal, this muc
 CELL_M = 0.1  # the map's cells
 INFLATE_M = 0.3  # the robot's radius (0.11 m) and a margin: closer to an obstacle costs BAND_COST
 _R = int(math.ceil(INFLATE_M / CELL_M))
+POINT_BAND_M = 0.1  # frame_rays' obstacle point: its pixels this far behind the nearest count
 KERNEL = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * _R + 1, 2 * _R + 1))
 
 
@@ -224,19 +227,26 @@ def mixed_pixels(depth: np.ndarray, step: float) -> np.ndarray:
 
 
 def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, np.ndarray], reach_m: float,
-               obstacle_fraction: float, mixed_step: float = 0.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+               obstacle_fraction: float, mixed_step: float = 0.0,
+               point_ground: tuple[np.ndarray, np.ndarray] | None = None
+               ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """One ray per column of a frame's planar depth (metres, 0 = no data): its bearing, the floor seen free out to
-    the nearest obstacle pixel (or the farthest floor pixel, capped at reach_m), and whether it ends on an obstacle.
+    the nearest obstacle pixel (or the farthest floor pixel, capped at reach_m), and whether it ends on an obstacle;
+    and where that nearest obstacle pixel lies (W x 2: forward and left of the camera, metres; NaN: none). The ray's
+    bearing is its middle row's: the pixel's own differs by up to ~2 deg at the image's edge (the camera's tilt),
+    which the map's 0.1 m cells do not see and an alignment of the points does (runtime/localize.py).
     A pixel is an obstacle when it reads nearer than obstacle_fraction of the flat floor at its row (runtime/safety's
     rule, so low bricks count); `ground`: safety.ground_factors, the pixel's forward and left per metre of depth.
-    mixed_step > 0: mixed_pixels(depth, mixed_step) count as no data (they filled the map with phantom obstacles)."""
+    mixed_step > 0: mixed_pixels(depth, mixed_step) count as no data (they filled the map with phantom obstacles).
+    point_ground: the factors the points are placed with, if not `ground` (where the pixels were truly sampled)."""
     forward_f, left_f = ground
     if mixed_step > 0:
         depth = np.where(mixed_pixels(depth, mixed_step), 0.0, depth)
     valid = depth > 0
     obstacle = valid & (depth < obstacle_fraction * floor)
     dist = depth * np.hypot(forward_f, left_f)  # ground distance from the camera
-    near = np.where(obstacle, dist, np.inf).min(axis=0)
+    nearest = np.where(obstacle, dist, np.inf)
+    near = nearest.min(axis=0)
     floor_far = np.where(valid & ~obstacle, dist, 0.0).max(axis=0)
     hit = near <= reach_m
     # no obstacle within reach: free to reach if one was seen beyond it, else as far as the floor was seen
@@ -244,24 +254,50 @@ def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, n
     free = np.where(free > 0, free, np.nan)
     mid = forward_f.shape[0] // 2
     bearings = np.arctan2(left_f[mid], forward_f[mid])
-    return bearings, free, hit
+    # the obstacle's point: the mean of its pixels within POINT_BAND_M of the nearest (the nearest alone is the
+    # least of ~27 noisy reads, a few cm nearer than the surface and scattered)
+    band = obstacle & (dist <= near[None, :] + POINT_BAND_M)
+    count = np.maximum(band.sum(axis=0), 1)
+    point_forward, point_left = point_ground or ground
+    points = np.stack([np.where(band, depth * point_forward, 0.0).sum(axis=0) / count,
+                       np.where(band, depth * point_left, 0.0).sum(axis=0) / count], 1)
+    points[~np.isfinite(near)] = np.nan
+    return bearings, free, hit, points
 
 
 class FrameMapper:
     """A GoalMap fed with preprocessed frames: the camera's geometry for frame_rays, and where the camera sits."""
 
-    def __init__(self, goal_map: GoalMap, params, camera: dict, mixed_step: float = 0.0):
+    def __init__(self, goal_map: GoalMap, params, camera: dict, mixed_step: float = 0.0, align: bool = False,
+                 sample_shift: tuple[float, float] = (0.0, 0.0)):
         from .safety import FLOOR_FRACTION, floor_depth, frame_depth, ground_factors
 
         rows, cols = camera["height"], camera["width"]
         self.map, self.params, self.frame_depth = goal_map, params, frame_depth
         self.floor = floor_depth(params, rows, camera["vfov_deg"], camera["tilt_down_deg"], camera["mount_height_m"])
         self.ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"], camera["tilt_down_deg"])
+        # the aligner's points where the frame's pixels were sampled (sample_shift: pixels right and down of their
+        # centres, a simulator's direct render); the map keeps the centres' geometry its policies were trained with
+        self.point_ground = ground_factors(params, rows, cols, camera["hfov_deg"], camera["vfov_deg"],
+                                           camera["tilt_down_deg"], sample_shift) if any(sample_shift) else None
         self.mount_forward_m, self.fraction, self.mixed_step = camera["mount_forward_m"], FLOOR_FRACTION, mixed_step
+        # the odometry corrected by aligning each frame to the frames before it (runtime/localize.py), or None
+        self.aligner = MapAligner(goal_map.n * goal_map.cell_m) if align else None
 
-    def update(self, frame: np.ndarray, x: float, y: float, yaw: float) -> None:
-        """Add the newest preprocessed frame seen from odometry pose (x, y, yaw)."""
+    def reset(self, x: float, y: float) -> None:
+        """A new run starting at odometry position (x, y): an empty map (and aligner) there."""
+        self.map.reset(x, y)
+        if self.aligner:
+            self.aligner.reset(x, y)
+
+    def update(self, frame: np.ndarray, x: float, y: float, yaw: float) -> tuple[float, float, float]:
+        """Add the newest preprocessed frame seen from odometry pose (x, y, yaw); the pose on the map it was added
+        from: the odometry's, or with `align` the odometry's corrected by this frame's obstacles."""
         depth = self.frame_depth(frame, self.params)
-        bearings, free, hit = frame_rays(depth, self.floor, self.ground, self.map.reach_m, self.fraction,
-                                         self.mixed_step)
-        self.map.add_view(x, y, yaw, self.mount_forward_m, bearings, free, hit)
+        bearings, free, hit, points = frame_rays(depth, self.floor, self.ground, self.map.reach_m, self.fraction,
+                                                 self.mixed_step, self.point_ground)
+        pose = (x, y, yaw)
+        if self.aligner:
+            pose = self.aligner.update(x, y, yaw, obstacle_points(self.mount_forward_m, points, hit))
+        self.map.add_view(*pose, self.mount_forward_m, bearings, free, hit)
+        return pose

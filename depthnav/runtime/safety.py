@@ -54,12 +54,13 @@ CREEP_M_S = 0.05  # the last resort acts on policy commands slower than this (an
 BACK_CHECK_S = 0.3  # a reverse passes while the footprint's way back for this long meets no remembered point
 
 
-def row_tangents(params: PipelineParams, camera_rows: int, vfov_deg: float) -> np.ndarray:
-    """The tan of each output row's ray angle below the optical axis (the rows the pipeline keeps), shape (keep,)."""
+def row_tangents(params: PipelineParams, camera_rows: int, vfov_deg: float, shift: float = 0.0) -> np.ndarray:
+    """The tan of each output row's ray angle below the optical axis (the rows the pipeline keeps), shape (keep,);
+    `shift`: rows sampled this many pixels below their centres."""
     rows = params.size[1] if params.resize else camera_rows
     keep = params.keep_rows if params.crop else rows
     fy = (rows / 2) / math.tan(math.radians(vfov_deg) / 2)
-    return (np.arange(keep) + 0.5 - rows / 2) / fy
+    return (np.arange(keep) + 0.5 + shift - rows / 2) / fy
 
 
 def floor_depth(params: PipelineParams, camera_rows: int, vfov_deg: float, tilt_deg: float, mount_height_m: float
@@ -75,14 +76,15 @@ def floor_depth(params: PipelineParams, camera_rows: int, vfov_deg: float, tilt_
 
 
 def ground_factors(params: PipelineParams, camera_rows: int, camera_cols: int, hfov_deg: float, vfov_deg: float,
-                   tilt_deg: float) -> tuple[np.ndarray, np.ndarray]:
+                   tilt_deg: float, shift: tuple[float, float] = (0.0, 0.0)) -> tuple[np.ndarray, np.ndarray]:
     """Per pixel of the output frame, the factors that put a pixel of planar depth d on the ground plane in the
-    camera mount's frame: forward = d * forward_f, left = d * left_f, both of the frame's shape (rows, cols)."""
+    camera mount's frame: forward = d * forward_f, left = d * left_f, both of the frame's shape (rows, cols).
+    `shift`: pixels sampled this far (columns right, rows down) from their centres."""
     cols = params.size[0] if params.resize else camera_cols
     fx = (cols / 2) / math.tan(math.radians(hfov_deg) / 2)
     tilt = math.radians(tilt_deg)
-    forward = math.cos(tilt) - row_tangents(params, camera_rows, vfov_deg) * math.sin(tilt)  # horizontal, planar z = 1
-    left = -(np.arange(cols) + 0.5 - cols / 2) / fx
+    forward = math.cos(tilt) - row_tangents(params, camera_rows, vfov_deg, shift[1]) * math.sin(tilt)  # planar z = 1
+    left = -(np.arange(cols) + 0.5 + shift[0] - cols / 2) / fx
     forward_f, left_f = np.broadcast_arrays(forward[:, None], left[None, :])
     return forward_f.copy(), left_f.copy()
 

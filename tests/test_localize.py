@@ -1,0 +1,110 @@
+"""The odometry corrected on the map (runtime/localize.py): exact points keep an exact pose, a drifting odometry is
+pulled back by the walls it has seen, a frame that says too little leaves the odometry's pose, and the state
+resumes exactly."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from depthnav.runtime.localize import MapAligner, obstacle_points
+
+ROOM = (-1.0, 3.0, -1.0, 1.0)  # x0, x1, y0, y1: a 4 x 2 m room's walls
+
+
+def room_points(x: float, y: float, yaw: float, n: int = 64, fov_deg: float = 87.0) -> np.ndarray:
+    """What a camera at the robot's pose sees of the room's walls: the wall point of each of n bearings within
+    reach (frame_rays' points and hits), N x 2 in the robot frame."""
+    bearings = np.radians(np.linspace(fov_deg / 2, -fov_deg / 2, n))
+    ranges = []
+    for b in bearings:
+        c, s = math.cos(yaw + b), math.sin(yaw + b)
+        ts = [(ROOM[1] - x) / c if c > 1e-9 else math.inf, (ROOM[0] - x) / c if c < -1e-9 else math.inf,
+              (ROOM[3] - y) / s if s > 1e-9 else math.inf, (ROOM[2] - y) / s if s < -1e-9 else math.inf]
+        ranges.append(min(ts))
+    r = np.array(ranges)
+    return obstacle_points(0.0, np.stack([r * np.cos(bearings), r * np.sin(bearings)], 1), np.ones(n, bool))
+
+
+def drive(aligner: MapAligner, truth: list[tuple[float, float, float]], odometry: list[tuple[float, float, float]]):
+    """Feed the aligner each frame of a run (true poses for what is seen, odometry poses for what it is told);
+    the largest position and heading error of its estimates."""
+    worst_m, worst_deg = 0.0, 0.0
+    for (x, y, yaw), odo in zip(truth, odometry):
+        ex, ey, eyaw = aligner.update(*odo, room_points(x, y, yaw))
+        worst_m = max(worst_m, math.hypot(ex - x, ey - y))
+        worst_deg = max(worst_deg, abs(math.degrees(math.remainder(eyaw - yaw, math.tau))))
+    return worst_m, worst_deg
+
+
+def loop() -> list[tuple[float, float, float]]:
+    """A run in the room (10 Hz): a look round on the spot, a drive down it, a turn back, a drive back."""
+    poses = [(0.0, 0.0, math.radians(a)) for a in [*np.arange(0.0, 40.0, 3.0), *np.arange(40.0, 0.0, -3.0)]]
+    poses += [(0.015 * i, 0.0, 0.0) for i in range(1, 120)]
+    x = poses[-1][0]
+    poses += [(x, 0.0, math.radians(a)) for a in np.arange(3.0, 181.0, 3.0)]
+    poses += [(x - 0.015 * i, 0.0, math.pi) for i in range(1, 120)]
+    return poses
+
+
+def test_exact_points_and_odometry_keep_the_pose_exact():
+    a = MapAligner()
+    a.reset(0.0, 0.0)
+    truth = loop()
+    worst_m, worst_deg = drive(a, truth, truth)
+    assert worst_m < 0.01 and worst_deg < 0.2
+
+
+def test_a_drifting_odometry_is_held_to_the_walls_it_has_seen():
+    """The odometry reads every turn 2% short and every metre 2% long (twice the simulator's default drift): by the
+    run's end it is 3.6 deg and 0.11 m off; the aligner, seeing the room's walls, stays within a few centimetres
+    and about a degree (what the turn back showed for the first time carries the turn's error)."""
+    truth = loop()
+    odometry, (ox, oy, oyaw) = [truth[0]], truth[0]
+    for before, after in zip(truth, truth[1:]):
+        turn = math.remainder(after[2] - before[2], math.tau) * 0.98
+        step = math.hypot(after[0] - before[0], after[1] - before[1]) * 1.02
+        direction = 1.0 if (after[0] - before[0]) * math.cos(before[2]) >= -1e-12 else -1.0
+        ox, oy, oyaw = ox + direction * step * math.cos(oyaw), oy + direction * step * math.sin(oyaw), oyaw + turn
+        odometry.append((ox, oy, oyaw))
+    end = truth[-1]
+    assert math.degrees(abs(odometry[-1][2] - end[2])) > 3 and math.hypot(ox - end[0], oy - end[1]) > 0.08
+    a = MapAligner()
+    a.reset(0.0, 0.0)
+    drive(a, truth[:-1], odometry[:-1])
+    ex, ey, eyaw = a.update(*odometry[-1], room_points(*end))
+    assert math.hypot(ex - end[0], ey - end[1]) < 0.04 and abs(math.degrees(eyaw - end[2])) < 1.5
+
+
+def test_a_frame_that_says_too_little_leaves_the_odometrys_pose():
+    a = MapAligner()
+    a.reset(0.0, 0.0)
+    a.update(0.0, 0.0, 0.0, room_points(0.0, 0.0, 0.0))
+    few = room_points(0.0, 0.0, 0.0)[:5]
+    assert a.update(0.02, 0.01, 0.01, few) == (0.02, 0.01, 0.01)  # five points: no alignment
+    assert a.update(0.03, 0.01, 0.01, np.zeros((0, 2))) == (0.03, 0.01, 0.01)
+
+
+def test_the_aligner_resumes_exactly():
+    truth = loop()
+    a = MapAligner()
+    a.reset(0.0, 0.0)
+    drive(a, truth[:80], [(x + 0.001 * i, y, yaw) for i, (x, y, yaw) in enumerate(truth[:80])])
+    b = MapAligner()
+    b.set_state(a.get_state())
+    for i, pose in enumerate(truth[80:120], start=80):
+        odo = (pose[0] + 0.001 * i, pose[1], pose[2])
+        assert a.update(*odo, room_points(*pose)) == b.update(*odo, room_points(*pose))
+    assert np.array_equal(a.counts, b.counts) and np.array_equal(a.cov, b.cov)
+
+
+def test_aligning_needs_a_goal_map():
+    import pytest
+
+    from depthnav.config.schema import ObservationConfig
+    from depthnav.config.strictyaml import Invalid
+
+    with pytest.raises(Invalid, match="needs goal_map_lookahead_m") as raised:
+        ObservationConfig(goal_map_align=True)
+    assert raised.value.key == "goal_map_align"  # the loader names the file and this key
