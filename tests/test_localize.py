@@ -108,3 +108,18 @@ def test_aligning_needs_a_goal_map():
     with pytest.raises(Invalid, match="needs goal_map_lookahead_m") as raised:
         ObservationConfig(goal_map_align=True)
     assert raised.value.key == "goal_map_align"  # the loader names the file and this key
+
+
+def test_pick_keeps_the_alignment_in_the_copys_config_and_nothing_else_of_the_observation():
+    import pytest
+
+    from depthnav.config.schema import ObservationConfig, RunConfig, StageConfig, TaskConfig
+    from depthnav.errors import ConfigError
+    from depthnav.evaluation.pick import with_safety
+
+    config = RunConfig(stages=(StageConfig(name="a", world="unseen", max_steps=1),), task=TaskConfig(kind="pointgoal"),
+                       observation=ObservationConfig(goal_map_lookahead_m=1.5))
+    kept = with_safety(config, ["observation.goal_map_align=true", "safety.stop_m=0.4"])
+    assert kept.observation.goal_map_align and kept.safety.stop_m == 0.4 and not config.observation.goal_map_align
+    with pytest.raises(ConfigError, match="safety"):
+        with_safety(config, ["observation.history=2"])  # the network's input: not the pick's to change

@@ -250,7 +250,7 @@ def pick(
     sim: Annotated[str, typer.Option(help="pybullet (the reference) | fast")] = "pybullet",
     time_limit: Annotated[float, typer.Option("--time-limit", min=1.0, help="seconds per episode")] = 180.0,
     json_path: Annotated[Optional[Path], typer.Option("--json", help="write every candidate's report and the pick")] = None,
-    set_: Annotated[Optional[list[str]], typer.Option("--set", help="a safety stop for every candidate, kept in the copy's config, e.g. safety.stop_m=0.4")] = None,
+    set_: Annotated[Optional[list[str]], typer.Option("--set", help="a safety stop (or observation.goal_map_align) for every candidate, kept in the copy's config, e.g. safety.stop_m=0.4")] = None,
     finalists: Annotated[int, typer.Option(min=0, help="the best K drive --confirm-episodes more, and the pick is the best of them there")] = 0,
     confirm_episodes: Annotated[int, typer.Option(min=0, help="the finalists' further episodes (seeds after the first ones)")] = 0,
 ) -> None:

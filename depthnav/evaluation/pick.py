@@ -55,10 +55,16 @@ def _saved_reports(path: Path) -> list[dict[str, Any]]:
                           ) from None
 
 
+ALIGN = "observation.goal_map_align"  # how the goal map reads the pose: a deploy setting, not the network's
+
+
 def with_safety(config: RunConfig, overrides: list[str]) -> RunConfig:
-    """The config with `safety.*` KEY=VALUE overrides (nothing else may change: the pick ships the weights as trained)."""
+    """The config with `safety.*` KEY=VALUE overrides and observation.goal_map_align (nothing else may change: the
+    pick ships the weights as trained)."""
     data = to_dict(config)
-    apply_overrides(data, overrides, "--set", sections=("safety",))
+    align = [item for item in overrides if item.startswith(ALIGN + "=")]
+    apply_overrides(data, align, "--set", sections=("observation",))
+    apply_overrides(data, [item for item in overrides if item not in align], "--set", sections=("safety",))
     return build(RunConfig, data, "--set")
 
 
