@@ -78,15 +78,16 @@ endif
 
 # The pointgoal policy (docs/model.md#pointgoal): the goal-map teacher (curricula/teacher-pointgoal.yaml, its last
 # checkpoint), its three-round DAgger student (curricula/student-pointgoal.yaml), and the best of the student's
-# three rounds on 200 goal-validation episodes behind the safety stop, arc check and last resort is
-# runs/pointgoal.pt. Every part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
+# three rounds on 200 goal-validation episodes behind the safety stop, arc check and last resort, its pose aligned
+# on its map, is runs/pointgoal.pt. Every part resumes after an interruption. `make train-goal SEED=N` draws another seed into runs/seedN/.
 # GOAL_TEACHERS=3 (a candidate, docs/results.md section 10) trains teachers SEED..SEED+2 and keeps the one whose
 # round-0 student (its teacher-driven collection and fit) does best on the pick's episodes: round 0 ranked the three
 # draws as their picks did, the teachers' own success did not. GOAL_TEACHER_SET varies the teachers, e.g.
 # `--set stages.1.max_steps=1000000` (a 1.0 M-step goals stage: ~20 min a teacher here).
 GOAL_PICK := --world procedural:goal-validation --episodes 200 --seed 60 --sim fast --workers 2
-# the pointgoal file's safety: the stop and arc check, and the last resort on creeps and slow arcs (docs/model.md)
-GOAL_SAFETY := $(STOP) --set safety.near_m=0.25 --set safety.near_creep_m_s=0.1
+# the pointgoal file's deploy settings: the stop and arc check, the last resort on creeps and slow arcs, and its
+# pose aligned on its goal map (observation.goal_map_align; docs/model.md)
+GOAL_SAFETY := $(STOP) --set safety.near_m=0.25 --set safety.near_creep_m_s=0.1 --set observation.goal_map_align=true
 GOAL_TEACHERS ?= 1
 GOAL_TEACHER_SET ?=
 GOAL_TEACHER_SEEDS := $(shell seq $(SEED) $$(($(SEED) + $(GOAL_TEACHERS) - 1)))

@@ -343,8 +343,9 @@ class DepthNavEnv(gym.Env):
         return obs.astype(np.float32)
 
     def goal_features(self) -> np.ndarray:
-        """Pointgoal: the goal as the policy observes it, from the drifting odometry (pointgoal.py), then the
-        trail's sectors if it has one (runtime/trail.py), then the goal map's sectors if asked (runtime/goalmap.py)."""
+        """Pointgoal: the goal as the policy observes it, from the pose estimate (the drifting odometry, pointgoal.py,
+        or that aligned on the goal map), then the trail's sectors if it has one (runtime/trail.py), then the goal
+        map's sectors if asked (runtime/goalmap.py)."""
         goal = goal_features(self.goal_input, self.estimate, self.observation)
         pose = self.odometry.pose
         trail = [self.trail.features(pose.x, pose.y, pose.yaw)] if self.trail else []

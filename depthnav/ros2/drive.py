@@ -140,9 +140,10 @@ class DriveNode:
         try:
             frame = depth_mm(msg)
             goal = self.robot_goal()
-            if goal is not None and math.hypot(*self.nav.goal_seen(goal, self.odom[1:])) <= self.radius_m:
+            seen = None if goal is None else math.hypot(*self.nav.goal_seen(goal, self.odom[1:]))  # on its map
+            if seen is not None and seen <= self.radius_m:
                 if not self.arrived:
-                    self.node.get_logger().info(f"arrived: {math.hypot(*goal):.2f} m from the goal")
+                    self.node.get_logger().info(f"arrived: {seen:.2f} m from the goal")
                 self.arrived = True
             else:
                 started = time.perf_counter()

@@ -232,9 +232,10 @@ def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, n
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """One ray per column of a frame's planar depth (metres, 0 = no data): its bearing, the floor seen free out to
     the nearest obstacle pixel (or the farthest floor pixel, capped at reach_m), and whether it ends on an obstacle;
-    and where that nearest obstacle pixel lies (W x 2: forward and left of the camera, metres; NaN: none). The ray's
-    bearing is its middle row's: the pixel's own differs by up to ~2 deg at the image's edge (the camera's tilt),
-    which the map's 0.1 m cells do not see and an alignment of the points does (runtime/localize.py).
+    and where that obstacle lies (W x 2: forward and left of the camera, metres, the mean of its pixels within
+    POINT_BAND_M of the nearest; NaN: none). The ray's bearing is its middle row's: a pixel's own differs by up to
+    ~2 deg at the image's edge (the camera's tilt), which the map's 0.1 m cells do not see and an alignment of the
+    points does (runtime/localize.py).
     A pixel is an obstacle when it reads nearer than obstacle_fraction of the flat floor at its row (runtime/safety's
     rule, so low bricks count); `ground`: safety.ground_factors, the pixel's forward and left per metre of depth.
     mixed_step > 0: mixed_pixels(depth, mixed_step) count as no data (they filled the map with phantom obstacles).
@@ -245,8 +246,7 @@ def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, n
     valid = depth > 0
     obstacle = valid & (depth < obstacle_fraction * floor)
     dist = depth * np.hypot(forward_f, left_f)  # ground distance from the camera
-    nearest = np.where(obstacle, dist, np.inf)
-    near = nearest.min(axis=0)
+    near = np.where(obstacle, dist, np.inf).min(axis=0)
     floor_far = np.where(valid & ~obstacle, dist, 0.0).max(axis=0)
     hit = near <= reach_m
     # no obstacle within reach: free to reach if one was seen beyond it, else as far as the floor was seen
@@ -254,8 +254,7 @@ def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, n
     free = np.where(free > 0, free, np.nan)
     mid = forward_f.shape[0] // 2
     bearings = np.arctan2(left_f[mid], forward_f[mid])
-    # the obstacle's point: the mean of its pixels within POINT_BAND_M of the nearest (the nearest alone is the
-    # least of ~27 noisy reads, a few cm nearer than the surface and scattered)
+    # the nearest pixel alone is the least of ~27 noisy reads: a few cm nearer than the surface, and scattered
     band = obstacle & (dist <= near[None, :] + POINT_BAND_M)
     count = np.maximum(band.sum(axis=0), 1)
     point_forward, point_left = point_ground or ground
