@@ -288,8 +288,10 @@ def test_the_drive_node_loads_neither_torch_nor_pybullet():
 
 
 def test_a_pointgoal_export_drives_evals_episodes_from_goal_pose_and_odom(tmp_path):
-    """A pointgoal policy with a trail (untrained weights: what matters is the plumbing) takes its goal from
-    /goal_pose and its pose from /odom: over DDS in lockstep, the same outcomes, steps and SPL as eval."""
+    """A pointgoal policy with a trail and a goal map that aligns its pose (untrained weights: what matters is the
+    plumbing) takes its goal from /goal_pose and its pose from /odom: over DDS in lockstep, the same outcomes, steps
+    and SPL as eval. Rendered at the pixel centres, as the robot's frames are: the node's aligner places its points
+    at the centres, where the env's places them where a direct render sampled them (sim/camera.sample_shift)."""
     import torch
 
     from depthnav.config.schema import ObservationConfig, RunConfig, StageConfig, TaskConfig
@@ -297,14 +299,17 @@ def test_a_pointgoal_export_drives_evals_episodes_from_goal_pose_and_odom(tmp_pa
     from depthnav.rl.policy import ActorCritic
 
     config = RunConfig(stages=(StageConfig(name="a", world="procedural:goal-validation", max_steps=1),),
-                       task=TaskConfig(kind="pointgoal"), observation=ObservationConfig(action_planes=True, trail_sectors=8))
+                       task=TaskConfig(kind="pointgoal"),
+                       observation=ObservationConfig(action_planes=True, trail_sectors=8, goal_map_lookahead_m=1.5,
+                                                     goal_map_sectors=8, goal_map_align=True))
     torch.manual_seed(3)
-    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3 + 8, 27, 64), 0.22, 0.5), config))
+    ckpt.save(tmp_path / "p.pt", ckpt.policy_payload(ActorCritic(config.network, (1 + 2 + 3 + 8 + 8, 27, 64), 0.22, 0.5),
+                                                     config))
     done = subprocess.run([sys.executable, "-m", "depthnav.cli", "export", "--checkpoint", str(tmp_path / "p.pt"),
                            "--out", str(tmp_path / "export"), "--no-int8"], capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
     episodes = ["--world", "procedural:goal-validation", "--sim", "fast", "--episodes", "2", "--seed", "4",
-                "--time-limit", "25", "--checkpoint", str(tmp_path / "p.pt")]
+                "--time-limit", "25", "--checkpoint", str(tmp_path / "p.pt"), "--set", "camera.pixel_centres=true"]
     domain = next(DOMAINS)
     driver = depthnav(domain, "ros2", "drive", "--export", str(tmp_path / "export"), "--sim-time")
     try:
