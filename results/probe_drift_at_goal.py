@@ -3,14 +3,16 @@
 Drives a pointgoal file (behind its stored safety stop, as eval does, one process), or with `--planner` the map
 planner on that file's episodes (the shortest way on the true map and pose, the same drifting odometry beside it),
 on seeded episodes, and reads at
-every step where the robot believes it is (the odometry estimate) against where it is. An episode "arrived by
+every step where the robot believes it is (the pose estimate: the odometry, or that aligned on the goal map with
+observation.goal_map_align) against where it is. An episode "arrived by
 odometry" once its estimate came within the goal radius of the goal: a robot told to stop there (the ROS 2 node's
 arrival) would have stopped. For each outcome: how many arrived by odometry, and the true distance to the goal
 then; and the odometry's error when the episode ended.
 
     python results/probe_drift_at_goal.py CHECKPOINT WORLD EPISODES SEED [--planner] [--set KEY=VALUE ...] [--out FILE]
-    # checkpoints/pointgoal.pt procedural:goal-validation 200 60 gave results/probe_drift_at_goal.json
-    # (written to runs/, then copied)
+    # checkpoints/pointgoal.pt procedural:goal-validation 200 60 gave results/probe_drift_at_goal.json (on the odometry,
+    # before the shipped file aligned its pose; written to runs/, then copied); with --out
+    # results/probe_drift_at_goal_align.json the aligned pose
 """
 import json
 import math
