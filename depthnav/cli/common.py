@@ -96,7 +96,7 @@ def print_report(report: dict) -> None:
             ("collisions by class", ", ".join(f"{k} {v}" for k, v in report["collisions_by_class"].items())),
             ("collisions by surface", ", ".join(f"{k} {v}" for k, v in report["collisions_by_surface"].items())),
             ("timeout rate", f"{report['timeout_rate']:.1%}"),
-            *([("missed (stopped by odometry off the goal)", f"{report['missed_rate']:.1%}")]
+            *([("missed (stopped on its pose off the goal)", f"{report['missed_rate']:.1%}")]
               if report.get("missed_rate") else []),
             *([("SPL (mean shortest path)", f"{report['spl']:.3f} ({report['mean_geodesic_m']:.1f} m)")]
               if report.get("spl") is not None else []),

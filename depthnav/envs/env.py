@@ -98,7 +98,7 @@ class DepthNavEnv(gym.Env):
         self.trail = make_trail(self.observation) if self.pointgoal else None  # where the odometry has been
         self.goal_map = make_goal_map(self.observation) if self.pointgoal else None  # what the camera has seen
         self.goal_input: tuple[float, float] | None = None  # the goal, or the goal map's subgoal (odometry frame)
-        self.stopped = False  # task.stop_radius_m: the odometry put the goal within it this step (the episode ends)
+        self.stopped = False  # task.stop_radius_m: the pose estimate put the goal within it this step (episode over)
         self.estimate: Pose | None = None  # pointgoal: where the robot believes it is (odometry, or aligned on its map)
         self.map_sectors = np.zeros(0, np.float32)  # the goal map's obstacles round the robot, if asked
         self.geodesic_m: float | None = None  # pointgoal: the shortest path from the spawn to the goal disk (SPL's l)
@@ -285,12 +285,12 @@ class DepthNavEnv(gym.Env):
             progress = before_m - self._to_goal if math.isfinite(before_m) and math.isfinite(self._to_goal) else 0.0
             terms["progress"] = self.task.progress_reward * progress
             truncated = truncated or (not terminated and self.world.in_goal(self.robot.pose.x, self.robot.pose.y))
-        self.stopped = not terminated and self._odometry_arrived()
+        self.stopped = not terminated and self._estimate_arrived()
         at_goal = not terminated and self._goal_reached()
         if at_goal and (self.pointgoal or self.task.goal_reward > 0):  # pointgoal episodes end at the goal
             terms["goal"] = self.task.goal_reward
             terminated, truncated = True, False
-        elif self.stopped:  # stopped by odometry off the goal disk: the run is over, a miss
+        elif self.stopped:  # stopped on its pose estimate off the goal disk: the run is over, a miss
             terminated, truncated = True, False
         if self.task.clearance_penalty > 0 and not collision:
             terms["clearance"] = -self.task.clearance_penalty * max(0.0, 1.0 - self._gap_m() / self.task.clearance_m)
@@ -474,7 +474,7 @@ class DepthNavEnv(gym.Env):
         pose = self.robot.pose
         return self.world.in_goal(pose.x, pose.y) and (self.task.stop_radius_m is None or self.stopped)
 
-    def _odometry_arrived(self) -> bool:
+    def _estimate_arrived(self) -> bool:
         """task.stop_radius_m: the pose estimate puts the goal within it (where the robot's node stops)."""
         if self.task.stop_radius_m is None or self.estimate is None:
             return False

@@ -71,7 +71,7 @@ def controller_for(policy, config: RunConfig, stochastic: bool = False) -> Learn
 @dataclass
 class EpisodeResult:
     seed: int
-    outcome: str  # success | collision | timeout | missed (task.stop_radius_m: stopped by odometry off the goal)
+    outcome: str  # success | collision | timeout | missed (task.stop_radius_m: stopped on its pose, off the goal)
     steps: int
     nav_time_s: float
     path_length_m: float
@@ -122,7 +122,7 @@ def run_episode(env: DepthNavEnv, controller: Controller, seed: int, on_step: Ca
         if info["goal_reached"]:
             outcome = "success"
             break
-        if info["stopped"]:  # task.stop_radius_m: stopped where the odometry says, off the goal disk
+        if info["stopped"]:  # task.stop_radius_m: stopped where its pose estimate says, off the goal disk
             outcome = "missed"
             break
         if truncated:

@@ -78,7 +78,7 @@ def summarize(results: list[EpisodeResult], meta: dict[str, Any]) -> dict[str, A
         "collisions_by_class": by_class,
         "collisions_by_surface": by_surface,
         "timeout_rate": outcomes.count("timeout") / n,
-        "missed_rate": outcomes.count("missed") / n,  # task.stop_radius_m: stopped by odometry off the goal disk
+        "missed_rate": outcomes.count("missed") / n,  # task.stop_radius_m: stopped on its pose, off the goal disk
         "mean_nav_time_s": float(np.mean([r.nav_time_s for r in successful])) if successful else None,
         "mean_path_length_m": float(np.mean([r.path_length_m for r in results])),
         "mean_abs_angular_velocity": float(np.mean([r.mean_abs_w for r in results])),

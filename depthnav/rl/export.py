@@ -167,7 +167,7 @@ def build_contract(config: RunConfig, checkpoint: Path, shape: tuple[int, ...], 
             "frame": "robot: x forward, y left, metres (from the robot's odometry)",
             "features": "min(distance / range_m, 1), cos(bearing), sin(bearing); bearing = atan2(y, x)",
             "range_m": config.observation.goal_range_m, "success_radius_m": config.task.goal_radius_m,
-            # the robot stops (the ROS 2 node reports arrival) where its odometry puts the goal this near
+            # the robot stops (the ROS 2 node reports arrival) where its pose puts the goal this near
             "stop_radius_m": STOP_RADIUS_M},
         # pointgoal memory: then one plane per sector of the odometry breadcrumbs (runtime/trail.py), for which
         # Navigator.act takes the odometry pose (x, y, yaw) of every frame

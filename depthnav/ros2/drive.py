@@ -5,9 +5,10 @@ command out on cmd_vel for every frame (TwistStamped stamped with the frame's ti
 for `watchdog_s` (on the node's clock: sim time under use_sim_time) publishes zero, as does a refused frame and the
 node's end (Ctrl-C, SIGTERM). A pointgoal export also takes the goal from goal_topic (geometry_msgs/PoseStamped in the
 odometry frame, what RViz's 2D Goal Pose sends) and the pose from odom_topic (nav_msgs/Odometry): it stops and reports
-arrival where the odometry puts the goal within the contract's stop radius. A status topic carries JSON: decision
-time p50/p99, whether the safety stop acts, frames driven and refused, the goal. A `reset` service (std_srvs/Empty)
-starts a new run: the Navigator forgets its recent frames (the simulator bridge calls it at every episode).
+arrival where its pose (the odometry, or that aligned on its map) puts the goal within the contract's stop radius.
+A status topic carries JSON: decision time p50/p99, whether the safety stop acts, frames driven and refused, the
+goal. A `reset` service (std_srvs/Empty) starts a new run: the Navigator forgets its recent frames (the simulator
+bridge calls it at every episode).
 
 Torch-free, like the runtime it wraps: rclpy, the message packages, numpy, OpenCV and ONNX Runtime.
 """

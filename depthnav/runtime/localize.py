@@ -33,7 +33,8 @@ CELL_M = 0.05  # the mapped points' cells
 # 4 goal-validation episodes' frames: the far floor read as an obstacle, a phantom that moves with the robot)
 RANGE_M = 2.0
 KEY_M, KEY_DEG = 0.25, 15.0  # a frame's points are added this far from the last frame's that were
-_NEAR = [(dr, dc) for dr in range(-1, 2) for dc in range(-1, 2)]  # a cell and its neighbours: a line's points
+# a cell and its 8 neighbours (row and column offsets): where the points of a line round a point are looked for
+_NEAR_ROWS, _NEAR_COLS = (a.ravel() for a in np.mgrid[-1:2, -1:2])
 
 
 def on_map(offset: tuple[float, float, float], x: float, y: float, yaw: float) -> tuple[float, float, float]:
@@ -133,8 +134,8 @@ def lines_near(sums: np.ndarray, counts: np.ndarray, local: np.ndarray) -> tuple
     rows, cols = (local[:, 1] / CELL_M).astype(np.int64), (local[:, 0] / CELL_M).astype(np.int64)
 
     def means_round(r: np.ndarray, c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        rr = np.clip(r[:, None] + np.array([d[0] for d in _NEAR]), 0, n - 1)
-        cc = np.clip(c[:, None] + np.array([d[1] for d in _NEAR]), 0, n - 1)
+        rr = np.clip(r[:, None] + _NEAR_ROWS, 0, n - 1)
+        cc = np.clip(c[:, None] + _NEAR_COLS, 0, n - 1)
         k = counts[rr, cc]
         return sums[rr, cc] / np.maximum(k, 1)[..., None], k > 0
 
