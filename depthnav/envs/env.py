@@ -42,8 +42,8 @@ from ..runtime.localize import on_map
 from ..runtime.history import History, TurnMemory, scaled_command, with_action_planes, with_planes
 from ..runtime.preprocess import Pipeline, PipelineParams
 from ..runtime.safety import floor_depth
-from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size, sample_shift
-from ..sim.fastsim import FastCamera, FastRobot, nearest_hit
+from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size
+from ..sim.fastsim import FastCamera, FastRobot, nearest_hit, sample_shift
 from ..sim.quiet_pybullet import p
 from ..sim.ranges import RangeSensor
 from ..sim.robot import RADIUS_M, Pose, Robot

@@ -30,13 +30,6 @@ def render_size(camera: CameraConfig, scale: float | None) -> tuple[int, int]:
     return camera.width, camera.height
 
 
-def sample_shift(camera: CameraConfig) -> tuple[float, float]:
-    """Where a rendered frame's pixels were sampled, in output pixels right and down of their centres: a direct
-    render without pixel_centres samples pixel (i, j) at column j, row i + 1 (TinyRenderer; FastCamera matches it);
-    a native render, resized tenfold, is off by a twentieth of a pixel: 0."""
-    return (-0.5, 0.5) if camera.render == "direct" and not camera.pixel_centres else (0.0, 0.0)
-
-
 def intrinsics(camera: CameraConfig, width: int, height: int) -> dict[str, float]:
     """Pinhole intrinsics (pixels) for an image of the given size with the camera's FOV."""
     fx = (width / 2) / math.tan(math.radians(camera.hfov_deg) / 2)

@@ -29,6 +29,17 @@ from ..config.schema import CameraConfig
 from .robot import LENGTH_M, WIDTH_M, Pose, integrate
 from .worlds import GRID_CHARS, MAP_RES_M, WALL, World
 
+TINYRENDERER_SAMPLE = (0.0, 1.0)  # where PyBullet's TinyRenderer samples pixel (i, j): column j, row i + 1 (below)
+
+
+def sample_shift(camera: CameraConfig) -> tuple[float, float]:
+    """Where a rendered frame's pixels were sampled, in output pixels right and down of their centres: a direct
+    render without pixel_centres samples at TINYRENDERER_SAMPLE (PyBullet, and FastCamera matching it); a native
+    render, resized tenfold, is off by a twentieth of a pixel: 0."""
+    if camera.render != "direct" or camera.pixel_centres:
+        return 0.0, 0.0
+    return TINYRENDERER_SAMPLE[0] - 0.5, TINYRENDERER_SAMPLE[1] - 0.5
+
 FLOOR_TOP_M = 0.001  # the floor body's visual box is 2 mm thick, centred on z = 0
 BOX, CYLINDER = 0, 1
 # TinyRenderer draws a cylinder as a convex hull of fewer facets than a round one: measured on the corridor
@@ -83,7 +94,7 @@ class FastCamera:
         # against 58% with centres (j + 0.5, i + 0.5)
         tan_v = math.tan(math.radians(camera.vfov_deg) / 2)
         tan_h = tan_v * self.width / self.height
-        col, row = (0.5, 0.5) if camera.pixel_centres else (0.0, 1.0)  # camera.pixel_centres: at the centres
+        col, row = (0.5, 0.5) if camera.pixel_centres else TINYRENDERER_SAMPLE  # camera.pixel_centres: at the centres
         self.u = (2 * (np.arange(self.width) + col) / self.width - 1) * tan_h  # right
         self.v = (1 - 2 * (np.arange(self.height) + row) / self.height) * tan_v  # up
         self.cull = True  # test each column's rays only against the obstacles its fan of rays can reach (False: all)
