@@ -315,15 +315,16 @@ def test_a_pointgoal_students_stored_config_keeps_the_teachers_goal_and_memory()
                                     goal_map_lookahead_m=1.5, goal_map_sectors=8)
     task = TaskConfig(kind="pointgoal")
     config = DistillConfig(teacher="x.pt", task=task, action_planes=True, worlds=("unseen",), sim="fast",
-                           goal_map_mixed_step=0.1)
+                           goal_map_mixed_step=0.1, goal_map_align=True)
     stored = config.student_run_config(teacher_obs).observation
-    assert stored.kind == "depth" and stored.action_planes and stored.goal_map_mixed_step == 0.1
+    assert stored.kind == "depth" and stored.action_planes and stored.goal_map_mixed_step == 0.1 and stored.goal_map_align
     for key in ("goal_range_m", "trail_sectors", "goal_map_lookahead_m", "goal_map_sectors"):
         assert getattr(stored, key) == getattr(teacher_obs, key), key
     collected = _env(config, "unseen", SimpleNamespace(observation=teacher_obs, privileged=True), train=False)
     evaluated = EnvSpec("unseen", task=task, observation=stored, sim="fast").make()
     assert collected.observation_space.shape == evaluated.observation_space.shape == (1 + 2 + 3 + 4 + 8, 27, 64)
     assert collected.frame_mapper.mixed_step == evaluated.frame_mapper.mixed_step == 0.1  # the map the labels read
+    assert collected.aligner is not None and evaluated.aligner is not None  # and the pose both read
     collected.close()
     evaluated.close()
 

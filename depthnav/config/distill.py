@@ -76,6 +76,9 @@ class DistillConfig:
     # the student's goal map from its frames ignores mixed pixels (observation.goal_map_mixed_step; the teacher's
     # map is from its range rays): in collection, where the teacher's labels read that map too, and on the robot
     goal_map_mixed_step: float = 0.0
+    # the student's pose aligned on its goal map (observation.goal_map_align) in collection: its goal input and map
+    # then drift as they do deployed, and the teacher's labels read the same pose
+    goal_map_align: bool = False
 
     def __post_init__(self) -> None:
         check(self.rounds >= 1, "rounds", f"must be >= 1, got {self.rounds}")
@@ -97,12 +100,13 @@ class DistillConfig:
               "needs the student's stop (safety.stop_m > 0)")
         # the student's run config cross-checks camera, preprocess and task (a crop as tall as the image), so such a
         # file is refused when it is read, not after the teacher loads
-        self.student_run_config(ObservationConfig())
+        self.student_run_config(ObservationConfig(goal_map_lookahead_m=1.0 if self.goal_map_align else 0.0))
 
     def student_keys(self) -> dict:
         """The observation keys the student sets itself; the rest it shares with its teacher (STUDENT_SHARES in its
         checkpoint; all of the teacher's in the collection env, which also computes the teacher's observation)."""
-        return {"kind": "depth", "action_planes": self.action_planes, "goal_map_mixed_step": self.goal_map_mixed_step}
+        return {"kind": "depth", "action_planes": self.action_planes, "goal_map_mixed_step": self.goal_map_mixed_step,
+                "goal_map_align": self.goal_map_align}
 
     def student_run_config(self, teacher_obs: ObservationConfig) -> RunConfig:
         """The RunConfig stored in the student's checkpoint: depth observation with the teacher's temporal
