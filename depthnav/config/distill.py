@@ -99,7 +99,8 @@ class DistillConfig:
         check(not self.collect_behind_stop or self.safety.stop_m > 0, "collect_behind_stop",
               "needs the student's stop (safety.stop_m > 0)")
         # the student's run config cross-checks camera, preprocess and task (a crop as tall as the image), so such a
-        # file is refused when it is read, not after the teacher loads
+        # file is refused when it is read, not after the teacher loads (with a stand-in goal map where the pose is
+        # aligned on one: the teacher's own is checked when it loads)
         self.student_run_config(ObservationConfig(goal_map_lookahead_m=1.0 if self.goal_map_align else 0.0))
 
     def student_keys(self) -> dict:
