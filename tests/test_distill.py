@@ -327,6 +327,9 @@ def test_a_pointgoal_students_stored_config_keeps_the_teachers_goal_and_memory()
     assert collected.aligner is not None and evaluated.aligner is not None  # and the pose both read
     collected.close()
     evaluated.close()
+    with pytest.raises(Invalid, match="needs task.kind pointgoal") as raised:  # a roamer has no goal map to align on
+        DistillConfig(teacher="x.pt", goal_map_align=True)
+    assert raised.value.key == "goal_map_align"
 
 
 def test_collection_behind_the_stop_drives_the_students_steps_through_it(tmp_path):

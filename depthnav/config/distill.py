@@ -98,6 +98,8 @@ class DistillConfig:
         check(self.keyframe_weight == 0 or self.action_planes, "keyframe_weight", "needs action_planes: true")
         check(not self.collect_behind_stop or self.safety.stop_m > 0, "collect_behind_stop",
               "needs the student's stop (safety.stop_m > 0)")
+        check(not self.goal_map_align or self.task.kind == "pointgoal", "goal_map_align",
+              "aligns the pose on the goal map: it needs task.kind pointgoal")
         # the student's run config cross-checks camera, preprocess and task (a crop as tall as the image), so such a
         # file is refused when it is read, not after the teacher loads (with a stand-in goal map where the pose is
         # aligned on one: the teacher's own is checked when it loads)
