@@ -119,6 +119,34 @@ def test_a_mixed_pixel_at_an_obstacles_edge_is_no_obstacle_and_the_obstacle_stay
     assert not hit[40:].any()
 
 
+def test_the_aligners_points_come_from_measured_pixels_and_the_maps_rays_from_all():
+    """A wall 1.5 m ahead whose lowest rows were filled in 5 cm nearer (as inpainting fills a dark wall's holes from
+    the floor below it): given the measured pixels, each column's point is that of its measured pixels alone (none
+    where it has none), as if the filled ones held no data; the map's rays read the frame as it is."""
+    from depthnav.config.schema import CameraConfig, PreprocessConfig
+    from depthnav.envs.env import pipeline_params
+    from depthnav.runtime.goalmap import FrameMapper, frame_rays
+    from depthnav.sim.camera import contract_camera
+
+    camera = CameraConfig()
+    mapper = FrameMapper(GoalMap(), pipeline_params(camera, PreprocessConfig()), contract_camera(camera))
+    floor = mapper.floor[:, 0]
+    rows = np.flatnonzero(np.isfinite(floor) & (floor > 1.5))  # the rows that see the wall, not the floor before it
+    depth = np.tile(np.where(np.isfinite(floor), floor, 0.0)[:, None], (1, 64))
+    depth[rows] = 1.5
+    filled = np.zeros(depth.shape, bool)
+    filled[rows[-4:], :] = True
+    filled[rows, 40:44] = True  # columns with no measured wall pixel
+    depth[filled] = 1.45
+    args = (mapper.floor, mapper.ground, 3.0, mapper.fraction)
+    _, free_all, hit_all, points_all = frame_rays(depth, *args)
+    _, free, hit, points = frame_rays(depth, *args, measured=~filled)
+    _, _, _, points_dropped = frame_rays(np.where(filled, 0.0, depth), *args)
+    assert np.array_equal(hit, hit_all) and np.array_equal(free, free_all)
+    assert np.array_equal(points, points_dropped, equal_nan=True) and np.isnan(points[40:44]).all()
+    assert np.all(points[:40, 0] - points_all[:40, 0] > 0.02)  # counted, the filled rows pulled the points in
+
+
 @pytest.mark.parametrize("kind", ["depth", "ranges"])
 def test_the_env_aims_at_the_maps_subgoal_and_resumes_exactly(kind):
     obs_cfg = ObservationConfig(kind=kind, action_planes=kind == "depth", goal_map_lookahead_m=1.5,

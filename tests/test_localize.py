@@ -123,3 +123,45 @@ def test_pick_keeps_the_alignment_in_the_copys_config_and_nothing_else_of_the_ob
     assert kept.observation.goal_map_align and kept.safety.stop_m == 0.4 and not config.observation.goal_map_align
     with pytest.raises(ConfigError, match="safety"):
         with_safety(config, ["observation.history=2"])  # the network's input: not the pick's to change
+
+
+def test_a_dark_walls_filled_in_depth_does_not_turn_the_pose(tmp_path):
+    """The simulator's camera makes holes on a dark wall and the pipeline inpaints them from the floor below, a few
+    cm nearer than the wall. Driving west along such a wall 1 m away, then arcing towards it (true poses, perfect
+    odometry), the pose aligned on the measured pixels keeps its heading; aligned on every pixel it turns ~1 deg."""
+    from conftest import write_world
+
+    from depthnav.config.schema import ObservationConfig, TaskConfig
+    from depthnav.envs.env import DepthNavEnv
+    from depthnav.runtime.goalmap import FrameMapper, GoalMap
+    from depthnav.runtime.preprocess import measured_pixels
+    from depthnav.sim.camera import apply_artefacts, contract_camera
+    from depthnav.sim.fastsim import sample_shift
+    from depthnav.sim.robot import Pose
+
+    rows = ["#" * 8 + "D" * 16 + "#" * 16] + ["#" + "S" * 37 + "G#"] * 7 + ["#" * 40]  # the north wall dark at x 2-6 m
+    world = str(write_world(tmp_path / "dark.yaml", "\n".join(rows), name="dark"))
+    observation = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5, goal_map_mixed_step=0.1,
+                                    goal_map_align=True)
+    env = DepthNavEnv(world, sim="fast", task=TaskConfig(kind="pointgoal"), observation=observation)
+    env.reset(seed=0)
+    poses = [(7.0 - 0.017 * i, 1.0, math.pi) for i in range(60)]
+    x, y, yaw = poses[-1]
+    for _ in range(60):
+        yaw -= math.radians(1.2)
+        x, y = x + 0.017 * math.cos(yaw), y + 0.017 * math.sin(yaw)
+        poses.append((x, y, yaw))
+    worst = {}
+    for measured in (True, False):
+        mapper = FrameMapper(GoalMap(1.5), env.pipeline.params, contract_camera(env.camera_config), 0.1, True,
+                             sample_shift(env.camera_config))
+        mapper.reset(*poses[0][:2])
+        rng, worst[measured] = np.random.default_rng(0), 0.0
+        for pose in poses:
+            env.robot.set_pose(Pose(*pose))
+            clean, mask = env.camera.render(env.robot.pose)
+            stages = env.pipeline.stages(apply_artefacts(clean, mask, env.camera.special, env.camera_config, rng))
+            aligned = mapper.update(stages["output"], *pose, measured_pixels(stages) if measured else None)
+            worst[measured] = max(worst[measured], abs(math.degrees(math.remainder(aligned[2] - pose[2], math.tau))))
+    env.close()
+    assert worst[True] < 0.3 and worst[False] > 0.8, worst

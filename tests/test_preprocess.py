@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from depthnav.errors import FrameError
-from depthnav.runtime.preprocess import Pipeline, PipelineParams, depth_to_gray, inpaint, resize
+from depthnav.runtime.preprocess import Pipeline, PipelineParams, depth_to_gray, inpaint, measured_pixels, resize
 
 
 def frame(h=360, w=640, seed=0):
@@ -28,6 +28,14 @@ def test_inpainting_leaves_no_hole():
     stages = Pipeline(PipelineParams()).stages(frame())
     assert (stages["cropped"] == 0).any()
     assert (stages["inpainted"] > 0).all()
+
+
+def test_the_measured_pixels_are_those_inpainting_did_not_fill():
+    stages = Pipeline(PipelineParams()).stages(frame())
+    measured = measured_pixels(stages)
+    assert measured.shape == stages["output"].shape and np.array_equal(measured, stages["cropped"] > 0)
+    assert not measured.all() and (stages["inpainted"][~measured] > 0).all()  # the filled-in pixels
+    assert measured_pixels(Pipeline(PipelineParams(inpaint=False)).stages(frame())) is None  # holes stay 0 there
 
 
 def test_resize_averages_valid_pixels_only():

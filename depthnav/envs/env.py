@@ -40,7 +40,7 @@ from ..errors import ConfigError
 from ..runtime.goalmap import FrameMapper
 from ..runtime.localize import on_map
 from ..runtime.history import History, TurnMemory, scaled_command, with_action_planes, with_planes
-from ..runtime.preprocess import Pipeline, PipelineParams
+from ..runtime.preprocess import Pipeline, PipelineParams, measured_pixels
 from ..runtime.safety import floor_depth
 from ..sim.camera import DepthCamera, apply_artefacts, contract_camera, render_size
 from ..sim.fastsim import FastCamera, FastRobot, nearest_hit, sample_shift
@@ -362,15 +362,17 @@ class DepthNavEnv(gym.Env):
         clean, mask = self.camera.render(self.robot.pose)
         depth = apply_artefacts(clean, mask, self.camera.special, self.episode_camera, self.np_random)
         self.last_clean, self.last_depth = clean, depth
-        obs = self.pipeline(depth, self.np_random, train=self.train)
+        stages = self.pipeline.stages(depth, self.np_random, train=self.train)
+        obs = stages["output"][None]
         if self.pointgoal:
-            self._aim(frame=obs[0])
+            self._aim(frame=obs[0], measured=measured_pixels(stages))
         too_near = False
         if self.task.depth_rule:
             too_near = np.count_nonzero(clean <= self.touch_depth_m) > self.task.depth_rule_fraction * clean.size
         return obs, bool(too_near)
 
-    def _aim(self, ranges: np.ndarray | None = None, frame: np.ndarray | None = None) -> None:
+    def _aim(self, ranges: np.ndarray | None = None, frame: np.ndarray | None = None,
+             measured: np.ndarray | None = None) -> None:
         """Pointgoal: what the goal input points at this step: the goal, or with a goal map the subgoal on the map
         this step's view (a teacher's ranges, else the frame) has added to, all from the pose estimate: the odometry,
         or with goal_map_align the odometry aligned on the map (runtime/localize.py)."""
@@ -379,7 +381,7 @@ class DepthNavEnv(gym.Env):
             self.goal_input = self.goal
             return
         if frame is not None:
-            pose = self.estimate = Pose(*self.frame_mapper.update(frame, pose.x, pose.y, pose.yaw))
+            pose = self.estimate = Pose(*self.frame_mapper.update(frame, pose.x, pose.y, pose.yaw, measured))
         else:
             sensor = self.range_sensor
             self.goal_map.add_view(pose.x, pose.y, pose.yaw, sensor.mount_forward, sensor.angles,

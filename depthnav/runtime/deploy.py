@@ -31,7 +31,7 @@ from ..errors import FrameError, RunDirError, not_a_file
 from .goalmap import FrameMapper, GoalMap
 from .localize import on_map
 from .history import History, TurnMemory, goal_features, goal_in_robot_frame, with_action_planes, with_planes
-from .preprocess import Pipeline, PipelineParams, gray_table
+from .preprocess import Pipeline, PipelineParams, gray_table, measured_pixels
 from .safety import SafetyStop
 from .safety import build as build_safety
 from .trail import Trail
@@ -147,7 +147,8 @@ class Navigator:
             raise FrameError(f"frame {w}x{h} does not have the contract's aspect {self.aspect:.3f} (640x360 family)")
         if not frame.any():
             raise FrameError("frame is all holes (no depth data): refusing to produce a command")
-        stacked = self.history.push(self.pipeline.gray_stages(self.gray[frame])["output"][None].astype(np.float32))
+        stages = self.pipeline.gray_stages(self.gray[frame])
+        stacked = self.history.push(stages["output"][None].astype(np.float32))
         if self.action_planes:
             stacked = with_action_planes(stacked, self.command, float(self.high[0]), float(self.high[1]),
                                          float(self.low[0]))
@@ -157,7 +158,7 @@ class Navigator:
             goal = (float(goal[0]), float(goal[1]))
             pose = tuple(float(v) for v in pose) if self.needs_pose else None
             if self.mapper:
-                goal = self._subgoal(stacked[0], goal, pose)
+                goal = self._subgoal(stacked[0], goal, pose, measured_pixels(stages))
             values = goal_features(*goal, self.goal_range_m)
             if self.trail:
                 self.trail.update(pose[0], pose[1])
@@ -167,17 +168,18 @@ class Navigator:
             stacked = with_planes(stacked, values)
         return stacked[None]
 
-    def _subgoal(self, frame: np.ndarray, goal: tuple[float, float], pose: tuple[float, float, float]
-                 ) -> tuple[float, float]:
+    def _subgoal(self, frame: np.ndarray, goal: tuple[float, float], pose: tuple[float, float, float],
+                 measured: np.ndarray | None = None) -> tuple[float, float]:
         """The goal map's point down the way to `goal` (robot frame), after adding the newest preprocessed frame
         seen from the odometry `pose`; in the robot frame, seen from the pose on the map (the odometry's, or with
-        the contract's goal_map.align the odometry's aligned to the frames before, runtime/localize.py)."""
+        the contract's goal_map.align the odometry's aligned to the frames before on its `measured` pixels,
+        runtime/localize.py)."""
         x, y, yaw = pose
         if not self.mapped:
             self.mapper.reset(x, y)
             self.mapped = True
         target = self._goal_on_map(goal, pose)  # before this frame moves the pose on the map
-        self.pose_on_map = self.mapper.update(frame, x, y, yaw)
+        self.pose_on_map = self.mapper.update(frame, x, y, yaw, measured)
         mx, my, myaw = self.pose_on_map
         return goal_in_robot_frame(self.mapper.map.subgoal(target, mx, my), mx, my, myaw)
 

@@ -228,7 +228,7 @@ def mixed_pixels(depth: np.ndarray, step: float) -> np.ndarray:
 
 def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, np.ndarray], reach_m: float,
                obstacle_fraction: float, mixed_step: float = 0.0,
-               point_ground: tuple[np.ndarray, np.ndarray] | None = None
+               point_ground: tuple[np.ndarray, np.ndarray] | None = None, measured: np.ndarray | None = None
                ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """One ray per column of a frame's planar depth (metres, 0 = no data): its bearing, the floor seen free out to
     the nearest obstacle pixel (or the farthest floor pixel, capped at reach_m), and whether it ends on an obstacle;
@@ -239,7 +239,8 @@ def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, n
     A pixel is an obstacle when it reads nearer than obstacle_fraction of the flat floor at its row (runtime/safety's
     rule, so low bricks count); `ground`: safety.ground_factors, the pixel's forward and left per metre of depth.
     mixed_step > 0: mixed_pixels(depth, mixed_step) count as no data (they filled the map with phantom obstacles).
-    point_ground: the factors the points are placed with, if not `ground` (where the pixels were truly sampled)."""
+    point_ground: the factors the points are placed with, if not `ground` (where the pixels were truly sampled).
+    measured: the pixels whose depth was measured (preprocess.measured_pixels); the points come from those alone."""
     forward_f, left_f = ground
     if mixed_step > 0:
         depth = np.where(mixed_pixels(depth, mixed_step), 0.0, depth)
@@ -254,13 +255,18 @@ def frame_rays(depth: np.ndarray, floor: np.ndarray, ground: tuple[np.ndarray, n
     free = np.where(free > 0, free, np.nan)
     mid = forward_f.shape[0] // 2
     bearings = np.arctan2(left_f[mid], forward_f[mid])
+    # the points from measured pixels only: inpainting fills a dark or reflective wall's holes from the floor below
+    # it, 2-4 cm nearer than the wall at 1.4-2 m (the unseen world's walls), and aligned on such a wall the pose
+    # turned 3.5 deg in 5 s with perfect odometry
+    seen = obstacle if measured is None else obstacle & measured
+    near_seen = near if measured is None else np.where(seen, dist, np.inf).min(axis=0)
     # the nearest pixel alone is the least of ~27 noisy reads: a few cm nearer than the surface, and scattered
-    band = obstacle & (dist <= near[None, :] + POINT_BAND_M)
+    band = seen & (dist <= near_seen[None, :] + POINT_BAND_M)
     count = np.maximum(band.sum(axis=0), 1)
     point_forward, point_left = point_ground or ground
     points = np.stack([np.where(band, depth * point_forward, 0.0).sum(axis=0) / count,
                        np.where(band, depth * point_left, 0.0).sum(axis=0) / count], 1)
-    points[~np.isfinite(near)] = np.nan
+    points[~np.isfinite(near_seen)] = np.nan
     return bearings, free, hit, points
 
 
@@ -289,12 +295,14 @@ class FrameMapper:
         if self.aligner:
             self.aligner.reset(x, y)
 
-    def update(self, frame: np.ndarray, x: float, y: float, yaw: float) -> tuple[float, float, float]:
+    def update(self, frame: np.ndarray, x: float, y: float, yaw: float, measured: np.ndarray | None = None
+               ) -> tuple[float, float, float]:
         """Add the newest preprocessed frame seen from odometry pose (x, y, yaw); the pose on the map it was added
-        from: the odometry's, or with `align` the odometry's corrected by this frame's obstacles."""
+        from: the odometry's, or with `align` the odometry's corrected by this frame's obstacles (of its `measured`
+        pixels, preprocess.measured_pixels, if given)."""
         depth = self.frame_depth(frame, self.params)
         bearings, free, hit, points = frame_rays(depth, self.floor, self.ground, self.map.reach_m, self.fraction,
-                                                 self.mixed_step, self.point_ground)
+                                                 self.mixed_step, self.point_ground, measured)
         pose = (x, y, yaw)
         if self.aligner:
             pose = self.aligner.update(x, y, yaw, obstacle_points(self.mount_forward_m, points, hit))

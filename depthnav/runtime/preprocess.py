@@ -106,6 +106,15 @@ def inpaint(gray: np.ndarray, radius: float) -> np.ndarray:
     return cv2.inpaint(gray.astype(np.float32), holes, radius, cv2.INPAINT_TELEA)
 
 
+def measured_pixels(stages: dict[str, np.ndarray]) -> np.ndarray | None:
+    """Where the output frame's depth was measured rather than filled in: the pixels that held data just before
+    inpainting (a gray_stages dict); None if the pipeline does not inpaint (its holes are still 0 in the output)."""
+    if "inpainted" not in stages:
+        return None
+    names = list(stages)
+    return stages[names[names.index("inpainted") - 1]] > 0
+
+
 def add_noise(gray: np.ndarray, std: float, rng: np.random.Generator) -> np.ndarray:
     """Training-time Gaussian noise on the 0-255 scale, clipped back to it."""
     noisy = gray + rng.standard_normal(gray.shape, dtype=np.float32) * np.float32(std)
