@@ -141,7 +141,7 @@ def timed_step_parts() -> Iterator[dict[str, float]]:
     from ..sim.robot import Robot
 
     parts = {"render": [(DepthCamera, "render"), (FastCamera, "render")], "artefacts": [(env_module, "apply_artefacts")],
-             "pipeline": [(Pipeline, "__call__")], "inpaint": [(preprocess, "inpaint")],
+             "pipeline": [(Pipeline, "stages")], "inpaint": [(preprocess, "inpaint")],
              "contact": [(Robot, "drive"), (FastRobot, "drive")]}
     totals = dict.fromkeys(parts, 0.0)
     saved = [(owner, name, getattr(owner, name)) for targets in parts.values() for owner, name in targets]
