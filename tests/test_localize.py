@@ -131,7 +131,6 @@ def test_a_dark_walls_filled_in_depth_does_not_turn_the_pose(tmp_path):
     odometry), the pose aligned on the measured pixels keeps its heading; aligned on every pixel it turns ~1 deg."""
     from conftest import write_world
 
-    from depthnav.config.schema import ObservationConfig, TaskConfig
     from depthnav.envs.env import DepthNavEnv
     from depthnav.runtime.goalmap import FrameMapper, GoalMap
     from depthnav.runtime.preprocess import measured_pixels
@@ -141,9 +140,7 @@ def test_a_dark_walls_filled_in_depth_does_not_turn_the_pose(tmp_path):
 
     rows = ["#" * 8 + "D" * 16 + "#" * 16] + ["#" + "S" * 37 + "G#"] * 7 + ["#" * 40]  # the north wall dark at x 2-6 m
     world = str(write_world(tmp_path / "dark.yaml", "\n".join(rows), name="dark"))
-    observation = ObservationConfig(action_planes=True, goal_map_lookahead_m=1.5, goal_map_mixed_step=0.1,
-                                    goal_map_align=True)
-    env = DepthNavEnv(world, sim="fast", task=TaskConfig(kind="pointgoal"), observation=observation)
+    env = DepthNavEnv(world, sim="fast")  # its camera, artefacts and pipeline; the aligning mappers are the test's
     env.reset(seed=0)
     poses = [(7.0 - 0.017 * i, 1.0, math.pi) for i in range(60)]
     x, y, yaw = poses[-1]
