@@ -88,9 +88,10 @@ class Peer:
         self.wait(future.done)
 
     def command_for(self, msg: Image) -> tuple[float, float]:
-        """Publish an image and return the command stamped with its time (re-sent if the first was lost)."""
+        """Publish an image and return the command stamped with its time (re-sent if the first was lost: sensor-data
+        QoS is best effort, and a 0.9 MB 32FC1 frame's fragments are lost more often on a loaded machine)."""
         stamp = (msg.header.stamp.sec, msg.header.stamp.nanosec)
-        for _ in range(20):
+        for _ in range(40):
             self.images.publish(msg)
             end = time.monotonic() + 0.5
             while time.monotonic() < end:
