@@ -302,7 +302,8 @@ class FrameMapper:
         pixels, preprocess.measured_pixels, if given)."""
         depth = self.frame_depth(frame, self.params)
         bearings, free, hit, points = frame_rays(depth, self.floor, self.ground, self.map.reach_m, self.fraction,
-                                                 self.mixed_step, self.point_ground, measured)
+                                                 self.mixed_step, self.point_ground,
+                                                 measured if self.aligner else None)  # the points are the aligner's
         pose = (x, y, yaw)
         if self.aligner:
             pose = self.aligner.update(x, y, yaw, obstacle_points(self.mount_forward_m, points, hit))
